@@ -19,12 +19,38 @@ from fem.closed_forms import euler_bernoulli_frequencies, euler_bernoulli_mode_s
 
 __all__ = [
     "ModalCarbody",
+    "Seat",
     "Suspension",
     "Bogie",
     "Device",
     "Vehicle",
     "beam_modal_carbody",
 ]
+
+
+@dataclass(frozen=True)
+class Seat:
+    """Where a suspension or device meets the carbody, when that is not one point of the axis.
+
+    Attributes
+    ----------
+    x : (n_points,) float, m
+        Positions of the attachment points along the body.
+    weights : (n_points,) float
+        Sum to 1.
+    shapes : (n_modes, n_points) float
+        Vertical mode-shape values at the points.
+    split : bool
+        False: one spring-damper on the weighted mean motion of the points (the two sides of a
+        bogie averaged, the four hangers of a device averaged). True: the element split into
+        parallel parts of ``weight`` times its stiffness, damping and inertance, one at each
+        point (both sides kept).
+    """
+
+    x: np.ndarray
+    weights: np.ndarray
+    shapes: np.ndarray
+    split: bool = False
 
 
 @dataclass(frozen=True)
@@ -47,6 +73,10 @@ class ModalCarbody:
     centre_x : float, m
         Position of the centre of mass; ``None`` means the middle of the body.
     labels : tuple of str
+    seats : dict
+        ``("secondary", j)`` or ``("device", d)`` (0-based) -> :class:`Seat`, for an FE body
+        reduced to its attachment points; a suspension without an entry acts at the axis
+        point ``shapes(x)`` of its position.
     """
 
     mass: float
@@ -58,6 +88,7 @@ class ModalCarbody:
     shapes: object = field(repr=False)
     centre_x: float | None = None
     labels: tuple = ()
+    seats: dict = field(default_factory=dict, repr=False)
 
     @property
     def n_modes(self):

@@ -31,12 +31,13 @@ __all__ = [
     "secondary_deflection",
     "secondary_deflection_rate",
     "primary_deflection",
+    "modal_acceleration",
 ]
 
 OUTPUT_KINDS = (
     "displacement", "velocity", "acceleration", "pitch", "pitch_acceleration",
     "device_acceleration", "device_stroke", "device_stroke_rate", "secondary_deflection",
-    "secondary_deflection_rate", "primary_deflection",
+    "secondary_deflection_rate", "primary_deflection", "modal_acceleration",
 )
 
 
@@ -97,6 +98,11 @@ def secondary_deflection_rate(j=0):
     return Output("secondary_deflection_rate", j)
 
 
+def modal_acceleration(i=0):
+    """Second derivative of the carbody's modal coordinate i (0-based), 1/s^2 per unit shape."""
+    return Output("modal_acceleration", i)
+
+
 def primary_deflection(w=0):
     """Bogie frame minus track at wheelset w (0-based, front first) (m)."""
     return Output("primary_deflection", w)
@@ -138,6 +144,8 @@ def _output_rows(matrices, output, M_inv_rows):
         raise ValueError(f"{kind}: no device number {int(where) + 1}")
     if kind.startswith("secondary") and not 0 <= where < len(v.bogies):
         raise ValueError(f"{kind}: no bogie number {int(where) + 1}")
+    if kind == "modal_acceleration" and not 0 <= where < v.carbody.n_modes:
+        raise ValueError(f"{kind}: no carbody mode number {int(where) + 1}")
     if kind == "primary_deflection" and not 0 <= where < n_w:
         raise ValueError(f"{kind}: no wheelset number {int(where) + 1}")
     if kind in ("displacement", "velocity", "acceleration"):
@@ -146,12 +154,16 @@ def _output_rows(matrices, output, M_inv_rows):
         T = matrices.unit_row("theta_b")
     elif kind == "device_acceleration":
         T = matrices.unit_row(f"z_device_{int(where) + 1}")
+    elif kind == "modal_acceleration":
+        T = matrices.unit_row(f"q_{int(where) + 1}")
     elif kind in ("device_stroke", "device_stroke_rate"):
         d = int(where)
-        T = matrices.carbody_row(v.devices[d].x)[0] - matrices.unit_row(f"z_device_{d + 1}")
+        T = matrices.seat_row("device", d, v.devices[d].x) - matrices.unit_row(
+            f"z_device_{d + 1}")
     elif kind in ("secondary_deflection", "secondary_deflection_rate"):
         j = int(where)
-        T = matrices.carbody_row(v.bogies[j].x)[0] - matrices.unit_row(f"z_bogie_{j + 1}")
+        T = matrices.seat_row("secondary", j, v.bogies[j].x) - matrices.unit_row(
+            f"z_bogie_{j + 1}")
     else:  # primary_deflection
         w = int(where)
         T = matrices.bogie_point_row(w // 2, v.wheelset_x[w])

@@ -65,6 +65,33 @@ class VehicleMatrices:
         T[:, 2 : 2 + body.n_modes] = body.shapes_at(x).T
         return T
 
+    def seat_rows(self, kind, i, x):
+        """Where suspension ``kind`` number ``i`` (0-based) at ``x`` acts on the carbody.
+
+        Returns
+        -------
+        weights : (n_points,) float
+        rows : (n_points, n_q) float
+            Vertical displacement of each attachment point per coordinate.
+        split : bool
+            See :class:`coupling.parameters.Seat`.
+        """
+        body = self.vehicle.carbody
+        seat = body.seats.get((kind, i))
+        if seat is None:
+            return np.ones(1), self.carbody_row(x), False
+        T = np.zeros((len(seat.x), self.n_q))
+        T[:, 0] = 1.0
+        T[:, 1] = body.x_centre - np.asarray(seat.x, float)
+        T[:, 2 : 2 + body.n_modes] = np.asarray(seat.shapes, float).reshape(
+            body.n_modes, len(seat.x)).T
+        return np.asarray(seat.weights, float), T, seat.split
+
+    def seat_row(self, kind, i, x):
+        """(n_q,) weighted mean vertical displacement of the seat (see :meth:`seat_rows`)."""
+        weights, rows, _ = self.seat_rows(kind, i, x)
+        return weights @ rows
+
     def unit_row(self, name):
         """(n_q,) row selecting one coordinate."""
         T = np.zeros(self.n_q)
@@ -101,7 +128,7 @@ class VehicleMatrices:
         for i in indices:
             if not 0 <= i < count:
                 raise ValueError(f"no {kind} number {i + 1}: the vehicle has {count}")
-            columns.append(self.carbody_row(x[i])[0] - self.unit_row(other.format(i + 1)))
+            columns.append(self.seat_row(kind, i, x[i]) - self.unit_row(other.format(i + 1)))
         if not columns:
             raise ValueError(f"the vehicle has no {kind} to put an actuator on")
         return np.array(columns).T
@@ -156,12 +183,20 @@ def vehicle_matrices(vehicle):
         C[:] += c * outer
         M[:] += b * outer
 
+    def connect_seat(kind, i, x, T_b, k, c, b=0.0):
+        weights, rows, split = empty.seat_rows(kind, i, x)
+        if split:
+            for w, row in zip(weights, rows, strict=True):
+                connect(row, T_b, w * k, w * c, w * b)
+        else:
+            connect(weights @ rows, T_b, k, c, b)
+
     wheel = 0
     for j, bogie in enumerate(vehicle.bogies):
         z, theta = empty.index(f"z_bogie_{j + 1}"), empty.index(f"theta_bogie_{j + 1}")
         M[z, z], M[theta, theta] = bogie.mass, bogie.pitch_inertia
-        connect(empty.carbody_row(bogie.x)[0], empty.unit_row(f"z_bogie_{j + 1}"),
-                bogie.secondary.stiffness, bogie.secondary.damping)
+        connect_seat("secondary", j, bogie.x, empty.unit_row(f"z_bogie_{j + 1}"),
+                     bogie.secondary.stiffness, bogie.secondary.damping)
         for x_w in (bogie.x - bogie.half_wheelbase, bogie.x + bogie.half_wheelbase):
             T = empty.bogie_point_row(j, x_w)
             connect(T, np.zeros(n_q), bogie.primary.stiffness, bogie.primary.damping)
@@ -171,6 +206,6 @@ def vehicle_matrices(vehicle):
     for d, device in enumerate(vehicle.devices):
         i = empty.index(f"z_device_{d + 1}")
         M[i, i] = device.mass
-        connect(empty.carbody_row(device.x)[0], empty.unit_row(f"z_device_{d + 1}"),
-                device.stiffness, device.damping, device.inertance)
+        connect_seat("device", d, device.x, empty.unit_row(f"z_device_{d + 1}"),
+                     device.stiffness, device.damping, device.inertance)
     return VehicleMatrices(vehicle, M, C, K, E_k, E_c, names)

@@ -83,7 +83,7 @@ def shell_attachment_matrix(nodes, points):
 def attachment_shapes(T, shapes):
     """(n_points, 6, n_modes): mode-shape values (ux, uy, uz, rx, ry, rz) at the points."""
     values = T @ np.asarray(shapes, float)
-    return values.reshape(-1, 6, values.shape[-1])
+    return values.reshape(T.shape[0] // 6, 6, values.shape[-1])
 
 
 def suspension_points(bogie_x, seat_y, seat_z, device_x=(), hanger_dx=0.5, hanger_y=0.5,

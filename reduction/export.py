@@ -5,11 +5,12 @@ Format (docs/formats.md), schema ``carbody.reduced/1``:
 - ``NAME.npz``: ``frequency_hz`` (n,), ``damping_ratio`` (n,), ``modal_mass`` (n,) kg,
   ``point_shapes`` (n_points, 6, n) with components ux, uy, uz (m) and rx, ry, rz (rad) per
   unit modal coordinate, ``mass`` () kg, ``centre_of_mass`` (3,) m, ``inertia`` (3, 3) kg m^2
-  about the centre of mass; optionally ``nodes`` (n_nodes, 3) m and ``node_shapes``
-  (n_nodes, 6, n) for the viewer.
-- ``NAME.yaml``: ``schema``, ``units``, ``normalisation``, ``points`` (name and position of
-  each, in the order of ``point_shapes``), ``source`` (model description and the sha256 of its
-  configuration), ``arrays`` (the ``.npz`` file name and its sha256).
+  about the centre of mass; optionally ``nodes`` (n_nodes, 3) m, ``node_shapes``
+  (n_nodes, 6, n), ``triangles`` (n_t, 3) and ``lines`` (n_l, 2) node indices for the viewer.
+- ``NAME.yaml``: ``schema``, ``units``, ``normalisation``, ``n_modes``, ``labels`` (one per
+  mode), ``points`` (name and position of each, in the order of ``point_shapes``), ``source``
+  (model description and the sha256 of its configuration), ``arrays`` (the ``.npz`` file name
+  and its sha256).
 
 Both are written atomically (temporary file, then rename), the arrays first, so a manifest
 exists only beside a complete ``.npz``; the reader checks the schema, the units, the shapes
@@ -40,6 +41,7 @@ UNITS = {"frequency": "Hz", "length": "m", "mass": "kg", "rotation": "rad",
          "inertia": "kg m^2"}
 REQUIRED = ("frequency_hz", "damping_ratio", "modal_mass", "point_shapes", "mass",
             "centre_of_mass", "inertia")
+OPTIONAL = ("nodes", "node_shapes", "triangles", "lines")
 
 
 class ReducedFileError(ValueError):
@@ -63,6 +65,22 @@ class ReducedBody:
     source: dict = None
     nodes: np.ndarray = None
     node_shapes: np.ndarray = None
+    labels: tuple = ()
+    triangles: np.ndarray = None
+    lines: np.ndarray = None
+
+    @property
+    def n_modes(self):
+        """Number of modes in the file."""
+        return len(self.frequency_hz)
+
+    def point_index(self, name):
+        """Position of the named point in ``point_shapes``."""
+        try:
+            return self.point_names.index(name)
+        except ValueError:
+            raise KeyError(f"no attachment point {name!r} in the reduced body; it has "
+                           f"{', '.join(self.point_names)}") from None
 
 
 def write_bytes_atomic(path, data):
@@ -70,6 +88,9 @@ def write_bytes_atomic(path, data):
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a result file is for sharing
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
@@ -90,9 +111,9 @@ def write_reduced(path, body):
     """
     base = Path(path).with_suffix("")
     arrays = {k: np.asarray(getattr(body, k)) for k in REQUIRED}
-    if body.nodes is not None:
-        arrays["nodes"] = np.asarray(body.nodes)
-        arrays["node_shapes"] = np.asarray(body.node_shapes)
+    for key in OPTIONAL:
+        if getattr(body, key) is not None:
+            arrays[key] = np.asarray(getattr(body, key))
     buffer = io.BytesIO()
     np.savez(buffer, **arrays)
     data = buffer.getvalue()
@@ -103,6 +124,7 @@ def write_reduced(path, body):
         "units": UNITS,
         "normalisation": body.normalisation,
         "n_modes": int(len(body.frequency_hz)),
+        "labels": [str(label) for label in body.labels],
         "points": [{"name": n, "position": [float(v) for v in p]}
                    for n, p in zip(body.point_names, body.point_positions, strict=True)],
         "source": body.source or {},
@@ -158,6 +180,11 @@ def read_reduced(path):
     expected = {"frequency_hz": (n,), "damping_ratio": (n,), "modal_mass": (n,),
                 "point_shapes": (len(points), 6, n), "mass": (), "centre_of_mass": (3,),
                 "inertia": (3, 3)}
+    if "node_shapes" in arrays:
+        expected["node_shapes"] = (len(arrays.get("nodes", ())), 6, n)
+    labels = tuple(manifest.get("labels") or ())
+    if labels and len(labels) != n:
+        raise ReducedFileError(f"{manifest_path}: {len(labels)} labels for {n} modes")
     for k, shape in expected.items():
         if arrays[k].shape != shape:
             raise ReducedFileError(f"{npz.name}: {k} has shape {arrays[k].shape}, expected {shape}")
@@ -168,5 +195,6 @@ def read_reduced(path):
         point_shapes=arrays["point_shapes"], mass=float(arrays["mass"]),
         centre_of_mass=arrays["centre_of_mass"], inertia=arrays["inertia"],
         normalisation=manifest["normalisation"], source=manifest.get("source"),
-        nodes=arrays.get("nodes"), node_shapes=arrays.get("node_shapes"),
+        nodes=arrays.get("nodes"), node_shapes=arrays.get("node_shapes"), labels=labels,
+        triangles=arrays.get("triangles"), lines=arrays.get("lines"),
     )

@@ -7,6 +7,9 @@ Usage::
     carbody reproduce PAPER [--json OUT]  the seed papers' tables (wang2022, khadanga)
     carbody export-inp CONFIG OUT.inp     a CalculiX/Abaqus deck of a shell carbody
     carbody compare-beam CONFIG           a shell body's global modes beside its equivalent beam
+    carbody reduce [CONFIG] --out FILE    the carbody reduced to its attachment points (.npz+.yaml)
+    carbody convergence [CONFIG] --json OUT   comfort against the number of modes kept
+    carbody view [CONFIG] [--html OUT]    animated mode shapes in the browser
 
 CONFIG is a YAML file (docs/config.md); without it the built-in default carbody is used.
 User errors (bad configuration, unwritable output) print one line ``error: ...`` and exit 2.
@@ -92,6 +95,55 @@ def _compare_beam(args):
     _report(format_comparison(comparison), comparison, args.json)
 
 
+def _reduce(args):
+    from reduction.export import write_reduced
+
+    from .reduce import format_reduction_table, reduce_config
+
+    config = load_config(args.config)
+    if args.residual_modes is not None:
+        config = _with_reduction(config, residual_modes=args.residual_modes)
+    if args.n_modes is not None:
+        config = _with_reduction(config, n_modes=args.n_modes)
+    body, _ = reduce_config(config)
+    try:
+        npz, manifest = write_reduced(args.out, body)
+    except OSError as e:
+        raise UserError(f"cannot write {args.out!r}: {e.strerror or e}") from e
+    print(format_reduction_table(body))
+    print(f"wrote {npz} and {manifest}")
+
+
+def _with_reduction(config, **changes):
+    import dataclasses
+
+    reduction = dataclasses.replace(config.carbody.reduction, **changes)
+    return dataclasses.replace(
+        config, carbody=dataclasses.replace(config.carbody, reduction=reduction))
+
+
+def _convergence(args):
+    from .convergence import convergence_study, format_convergence, write_convergence
+
+    config = load_config(args.config)
+    if args.n_modes is not None:
+        config = _with_reduction(config, n_modes=args.n_modes)
+    result = convergence_study(config, tolerance=args.tolerance, mesh=not args.no_mesh)
+    print(format_convergence(result))
+    if args.json:
+        try:
+            paths = write_convergence(result, args.json)
+        except OSError as e:
+            raise UserError(f"cannot write {args.json!r}: {e.strerror or e}") from e
+        print("wrote " + ", ".join(str(p) for p in paths))
+
+
+def _view(args):
+    from .viewer import view_command  # the only module that imports meshcat
+
+    view_command(args)
+
+
 def _write(path, data):
     try:
         write_json_atomic(path, data)
@@ -137,6 +189,40 @@ def _parser():
     compare.add_argument("config", help="YAML file with carbody.model: shell")
     compare.add_argument("--json", metavar="OUT", help="also write the table as JSON")
     compare.set_defaults(run=_compare_beam)
+
+    reduce = commands.add_parser("reduce", help="reduce the carbody to its attachment points")
+    reduce.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")
+    reduce.add_argument("--out", required=True, metavar="FILE",
+                        help="the exchange file, FILE.npz and FILE.yaml (docs/formats.md)")
+    reduce.add_argument("--n-modes", type=int, help="override carbody.reduction.n_modes")
+    residual = reduce.add_mutually_exclusive_group()
+    residual.add_argument("--residual-modes", dest="residual_modes", action="store_true",
+                          default=None, help="add residual-flexibility modes")
+    residual.add_argument("--no-residual-modes", dest="residual_modes", action="store_false")
+    reduce.set_defaults(run=_reduce)
+
+    convergence = commands.add_parser("convergence",
+                                      help="ride comfort against the number of modes kept")
+    convergence.add_argument("config", nargs="?",
+                             help="YAML file (default: the built-in vehicle)")
+    convergence.add_argument("--json", metavar="OUT",
+                             help="write OUT (JSON), OUT.md (table) and OUT.png (plot)")
+    convergence.add_argument("--n-modes", type=int,
+                             help="largest mode count (default carbody.reduction.n_modes)")
+    convergence.add_argument("--tolerance", type=float, default=0.01,
+                             help="relative band of 'converged' (default 0.01)")
+    convergence.add_argument("--no-mesh", action="store_true",
+                             help="skip the mesh-convergence study of the frequencies")
+    convergence.set_defaults(run=_convergence)
+
+    view = commands.add_parser("view", help="animated mode shapes in the browser (meshcat)")
+    view.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")
+    view.add_argument("--mode", type=int, nargs="+", action="extend", metavar="N",
+                      help="elastic mode number(s), 1-based (default: the first bending)")
+    view.add_argument("--scale", type=float, help="peak displacement of the drawing, m")
+    view.add_argument("--html", metavar="OUT", help="write one self-contained HTML file")
+    view.add_argument("--port", type=int, help="port of the live server (127.0.0.1 only)")
+    view.set_defaults(run=_view)
 
     config = commands.add_parser("config", help="print the configuration with all defaults")
     config.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")

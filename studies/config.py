@@ -27,6 +27,7 @@ import yaml
 
 from fem.carbody import THEORIES, PointMass
 
+from .reduction_config import REDUCTION_SPECS, ReductionConfig
 from .schema import (
     _CONVERTERS,
     Check,
@@ -123,6 +124,7 @@ class CarbodyConfig:
     shell: ShellConfig = ShellConfig()
     mesh: MeshConfig = MeshConfig()
     point_masses: tuple[PointMass, ...] = ()
+    reduction: ReductionConfig = ReductionConfig()
 
 
 @dataclass(frozen=True)
@@ -176,6 +178,7 @@ _SPECS: dict[type, tuple[_Field, ...]] = {
         _Field("shell", ShellConfig),
         _Field("mesh", MeshConfig),
         _Field("point_masses", ("list", PointMass)),
+        _Field("reduction", ReductionConfig),
     ),
     AnalysisConfig: (_Field("n_modes", "int", _between(1, MAX_MODES)),),
     Config: (
@@ -187,6 +190,7 @@ _SPECS: dict[type, tuple[_Field, ...]] = {
     ),
     **VEHICLE_SPECS,
     **SHELL_SPECS,
+    **REDUCTION_SPECS,
 }
 
 

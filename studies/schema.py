@@ -85,6 +85,14 @@ def _to_floats(raw: Any, path: str) -> tuple[float, ...]:
     return tuple(_to_float(v, f"{path}[{i}]") for i, v in enumerate(raw))
 
 
+def _to_strs(raw: Any, path: str) -> tuple[str, ...]:
+    if raw is None:
+        return ()
+    if not isinstance(raw, list | tuple):
+        raise _fail(path, "must be a list of strings", raw)
+    return tuple(_to_str(v, f"{path}[{i}]") for i, v in enumerate(raw))
+
+
 def _to_bool(raw: Any, path: str) -> bool:
     if not isinstance(raw, bool):
         raise _fail(path, "must be true or false", raw)
@@ -93,7 +101,7 @@ def _to_bool(raw: Any, path: str) -> bool:
 
 _CONVERTERS: dict[str, Callable[[Any, str], Any]] = {
     "float": _to_float, "int": _to_int, "str": _to_str, "triple": _to_triple,
-    "floats": _to_floats, "bool": _to_bool,
+    "floats": _to_floats, "bool": _to_bool, "strs": _to_strs,
 }
 
 

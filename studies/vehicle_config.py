@@ -25,8 +25,7 @@ __all__ = [
     "CONVENTIONS",
 ]
 
-MODE_SOURCES = ("closed_form", "rigid")
-PLANNED_MODE_SOURCES = ("fe",)
+MODE_SOURCES = ("closed_form", "rigid", "fe")
 CONVENTIONS = ("physical", "paper")
 
 
@@ -37,12 +36,15 @@ class VehicleCarbodyConfig:
     ``mass`` and ``pitch_inertia`` left None come from the carbody model (``carbody:``).
     ``modes: closed_form`` uses the free-free Euler-Bernoulli modes of ``carbody.beam``
     (uniform EI_vertical, mass per length, length); ``frequencies_hz`` overrides their
-    frequencies (seed 000 prescribes 12.3 and 17 Hz).
+    frequencies (seed 000 prescribes 12.3 and 17 Hz). ``modes: fe`` couples the FE carbody
+    reduced as ``carbody.reduction`` says (its mass, pitch inertia and modes; ``n_modes``,
+    ``frequencies_hz`` and ``damping_ratio`` here then do not apply, except that the damping
+    ratio is the default of ``carbody.reduction.damping.ratio``).
     """
 
     mass: float | None = None                      # kg
     pitch_inertia: float | None = 2345778.0        # kg m^2 (seed 001, Table II)
-    modes: str = "closed_form"                     # closed_form | rigid
+    modes: str = "closed_form"                     # closed_form | rigid | fe
     n_modes: int = 1                               # elastic modes kept
     frequencies_hz: tuple[float, ...] | None = None
     damping_ratio: float = 0.00907                 # seed 001: mu I beta^4 / (2 rho omega)
@@ -123,7 +125,7 @@ VEHICLE_SPECS = {
     VehicleCarbodyConfig: (
         _Field("mass", "float", _positive, optional=True),
         _Field("pitch_inertia", "float", _positive, optional=True),
-        _Field("modes", "str", _one_of(MODE_SOURCES, PLANNED_MODE_SOURCES)),
+        _Field("modes", "str", _one_of(MODE_SOURCES)),
         _Field("n_modes", "int", _between(0, 200)),
         _Field("frequencies_hz", "floats", _all_positive, optional=True),
         _Field("damping_ratio", "float", _nonnegative),

@@ -1,13 +1,14 @@
 """From a validated configuration to the vertical vehicle model (coupling.parameters)."""
 
 from coupling.parameters import Bogie, Device, Suspension, Vehicle, beam_modal_carbody
+from coupling.reduced_carbody import reduced_modal_carbody
 
 from .config import ConfigError, check_vehicle
 
 __all__ = ["build_vehicle"]
 
 
-def build_vehicle(config, devices=None):
+def build_vehicle(config, devices=None, reduced=None):
     """The vehicle of a configuration.
 
     The carbody's mass defaults to the beam's (mass per length times length plus point
@@ -21,6 +22,9 @@ def build_vehicle(config, devices=None):
     config : studies.config.Config
     devices : sequence of coupling.parameters.Device, optional
         Replaces the configured devices (the paper studies swap PT and PIB devices).
+    reduced : reduction.export.ReducedBody, optional
+        The FE carbody for ``vehicle.carbody.modes: fe`` (default: ``carbody.reduction.file``
+        or a fresh solve and reduction, studies.reduce.fe_reduced_body).
 
     Returns
     -------
@@ -38,17 +42,37 @@ def build_vehicle(config, devices=None):
     mass = vc.carbody.mass or beam.mass_per_length * body.length + point_mass
     pitch = vc.carbody.pitch_inertia or mass * body.length**2 / 12.0
     n_modes = 0 if vc.carbody.modes == "rigid" else vc.carbody.n_modes
-    try:
-        carbody = beam_modal_carbody(
-            mass,
-            pitch,
-            body.length,
-            n_modes,
-            # scaled so that lambda^2 / L^2 sqrt(EI / (mass / L)) is the beam's own frequency
-            EI=beam.EI_vertical * mass / (beam.mass_per_length * body.length),
-            frequencies_hz=vc.carbody.frequencies_hz,
-            damping_ratios=vc.carbody.damping_ratio,
+    if devices is None:
+        devices = tuple(
+            Device(x=d.x, mass=d.mass, stiffness=d.stiffness, damping=d.damping,
+                   inertance=d.inertance, name=d.name)
+            for d in vc.devices
         )
+    bogie_x = vc.bogies.positions(body.length)
+    try:
+        if vc.carbody.modes == "fe":
+            if reduced is None:
+                from .reduce import fe_reduced_body
+
+                reduced = fe_reduced_body(config, [d.x for d in devices])
+            length = (reduced.source or {}).get("length", body.length)
+            if abs(length - body.length) > 1e-9 * body.length:
+                raise ConfigError(f"carbody.reduction.file: the reduced body is {length:g} m "
+                                  f"long, carbody.length is {body.length:g} m")
+            carbody = reduced_modal_carbody(reduced, body.length, bogie_x,
+                                            [d.x for d in devices],
+                                            sides=body.reduction.sides)
+        else:
+            carbody = beam_modal_carbody(
+                mass,
+                pitch,
+                body.length,
+                n_modes,
+                # scaled so that lambda^2 / L^2 sqrt(EI / (mass / L)) is the beam's frequency
+                EI=beam.EI_vertical * mass / (beam.mass_per_length * body.length),
+                frequencies_hz=vc.carbody.frequencies_hz,
+                damping_ratios=vc.carbody.damping_ratio,
+            )
     except ValueError as e:
         raise ConfigError(f"vehicle.carbody: {e}") from e
     b = vc.bogies
@@ -61,7 +85,7 @@ def build_vehicle(config, devices=None):
             primary=Suspension(b.primary_stiffness, b.primary_damping),
             secondary=Suspension(b.secondary_stiffness, b.secondary_damping),
         )
-        for x in b.positions(body.length)
+        for x in bogie_x
     )
     for i, bogie in enumerate(bogies):
         for x in (bogie.x - bogie.half_wheelbase, bogie.x + bogie.half_wheelbase):
@@ -71,11 +95,5 @@ def build_vehicle(config, devices=None):
                     f"carbody (0 <= x <= {body.length:g} m); check x/semi_spacing and "
                     "half_wheelbase"
                 )
-    if devices is None:
-        devices = tuple(
-            Device(x=d.x, mass=d.mass, stiffness=d.stiffness, damping=d.damping,
-                   inertance=d.inertance, name=d.name)
-            for d in vc.devices
-        )
     return Vehicle(carbody=carbody, bogies=bogies, devices=tuple(devices))
 

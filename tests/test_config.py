@@ -163,7 +163,8 @@ def test_config_to_dict_round_trips(data):
 def test_config_to_dict_lists_every_key():
     plain = config_to_dict(parse_config(FULL))
     assert set(plain) == {"carbody", "analysis", "vehicle", "track", "response"}
-    assert set(plain["carbody"]) == {"length", "model", "beam", "shell", "mesh", "point_masses"}
+    assert set(plain["carbody"]) == {"length", "model", "beam", "shell", "mesh", "point_masses",
+                                     "reduction"}
     assert set(PROPERTY_KEYS) <= set(plain["carbody"]["beam"])
     assert set(plain["carbody"]["beam"]["sections"][2]) == {"x", *PROPERTY_KEYS}
     assert plain["carbody"]["point_masses"][1]["inertia"] == [0.0, 0.0, 0.0]
@@ -508,7 +509,15 @@ def test_yaml_examples_in_the_docs_are_valid():
 
 def test_docs_list_every_key():
     text = DOC.read_text(encoding="utf-8")
-    keys = {f.name for cls in (CarbodyConfig, BeamConfig, PointMass, SectionStation)
-            for f in dataclasses.fields(cls)} | {"n_modes"}
+    from studies.reduction_config import (
+        DampingBandConfig,
+        DampingConfig,
+        PointConfig,
+        ReductionConfig,
+    )
+
+    classes = (CarbodyConfig, BeamConfig, PointMass, SectionStation, ReductionConfig,
+               DampingConfig, DampingBandConfig, PointConfig)
+    keys = {f.name for cls in classes for f in dataclasses.fields(cls)} | {"n_modes"}
     missing = sorted(k for k in keys if f"`{k}`" not in text)
     assert not missing, f"keys not documented in docs/config.md: {missing}"

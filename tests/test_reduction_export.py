@@ -17,6 +17,9 @@ def body(with_nodes=False):
         source={"model": "beam", "config_sha256": "0" * 64},
         nodes=rng.standard_normal((5, 3)) if with_nodes else None,
         node_shapes=rng.standard_normal((5, 6, n)) if with_nodes else None,
+        labels=("1st vertical bending", "1st lateral bending", "1st torsion", "residual 1"),
+        triangles=np.array([[0, 1, 2], [2, 3, 4]]) if with_nodes else None,
+        lines=np.array([[0, 1]]) if with_nodes else None,
     )
 
 
@@ -29,8 +32,10 @@ def test_round_trip_is_bit_for_bit(tmp_path, with_nodes):
                  "centre_of_mass", "inertia", "point_positions"):
         assert np.array_equal(getattr(back, name), getattr(original, name)), name
     assert back.point_names == original.point_names and back.mass == original.mass
+    assert back.labels == original.labels
     if with_nodes:
-        assert np.array_equal(back.node_shapes, original.node_shapes)
+        for name in ("nodes", "node_shapes", "triangles", "lines"):
+            assert np.array_equal(getattr(back, name), getattr(original, name)), name
     assert not list(tmp_path.glob(".*.tmp"))
 
 
@@ -61,4 +66,24 @@ def test_wrong_units_are_refused(tmp_path):
     _, manifest = write_reduced(tmp_path / "body", body())
     manifest.write_text(manifest.read_text().replace("frequency: Hz", "frequency: rad/s"))
     with pytest.raises(ReducedFileError, match="units must be"):
+        read_reduced(manifest)
+
+
+def test_a_label_count_that_does_not_match_the_modes_is_refused(tmp_path):
+    import yaml
+
+    npz, manifest = write_reduced(tmp_path / "body", body())
+    data = yaml.safe_load(manifest.read_text())
+    data["labels"] = data["labels"][:2]
+    manifest.write_text(yaml.safe_dump(data))
+    with pytest.raises(ReducedFileError, match="2 labels for 4 modes"):
+        read_reduced(manifest)
+
+
+def test_node_shapes_that_do_not_fit_the_nodes_are_refused(tmp_path):
+    import dataclasses
+
+    bad = dataclasses.replace(body(True), nodes=np.zeros((4, 3)))
+    npz, manifest = write_reduced(tmp_path / "body", bad)
+    with pytest.raises(ReducedFileError, match="node_shapes has shape"):
         read_reduced(manifest)

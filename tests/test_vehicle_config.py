@@ -45,7 +45,7 @@ def test_the_paper_vehicles_load():
         ({"response": {"band_hz": [0.3]}}, r"response\.band_hz: must be \[low, high\]"),
         ({"response": {"lines": 2}}, r"response\.lines: must be between 10"),
         ({"response": {"convention": "two-sided"}}, r"response\.convention: must be one of"),
-        ({"vehicle": {"carbody": {"modes": "fe"}}}, r"'fe' is not available yet"),
+        ({"vehicle": {"carbody": {"modes": "fem"}}}, r"vehicle\.carbody\.modes: must be one of"),
         ({"vehicle": {"carbody": {"n_modes": -1}}}, r"vehicle\.carbody\.n_modes: must be between"),
         ({"vehicle": {"bogies": {"mass": 0}}}, r"vehicle\.bogies\.mass: must be > 0"),
         ({"vehicle": {"devices": [{"x": 12, "mass": 1, "stiffness": 1}]}},

@@ -22,14 +22,20 @@ carbody:
     windows: {count: 12, width: 1.2, height: 0.85, sill: 0.95, sides: both, pitch: 1.6}
     doors: {count: 2, width: 1.3, height: 2.0, sides: both, first_x: 1.6}
     frames: {spacing: 1.6, depth: 0.12, width: 0.06, thickness: 0.004, first_x: 1.05}
+  reduction:                        # the FE modes coupled to the vehicle (modes: fe below)
+    n_modes: 40                     # torsion, lateral and breathing modes do not couple
+    residual_modes: false           # vertically: 40 holds the vertical ones up to ~45 Hz
+    seat_y: 1.0                     # m, air springs 2 m apart, on the floor (z = 0)
+    hanger_dx: 1.0                  # m, the device hangs at x -/+ 1 m, y -/+ 0.6 m
+    hanger_y: 0.6
 analysis:
   n_modes: 30
 vehicle:
   carbody:
     mass: 29000.0
     pitch_inertia: 1.42e+6
-    modes: closed_form
-    n_modes: 2
+    modes: fe                       # the shell body's own modes, reduced (carbody.reduction)
+    n_modes: 2                      # (closed_form only: the paper's 12.3 and 17 Hz)
     frequencies_hz: [12.3, 17.0]
     damping_ratio: 0.015
   bogies:

@@ -19,5 +19,8 @@ carbody:
     section_width: 3.0              # m, thin-walled box envelope used for default inertias
     section_height: 3.0             # m
   point_masses: []
+  reduction:                        # the FE modes for vehicle.carbody.modes: fe and convergence
+    n_modes: 20                     # elastic modes kept (all kinds, ascending frequency)
+    residual_modes: false           # add residual-flexibility (static correction) modes
 analysis:
   n_modes: 20

@@ -1,0 +1,117 @@
+"""YAML configuration of the modal reduction: key ``carbody.reduction`` (SI units).
+
+Which elastic modes are kept (count, band, labels), their damping, the residual-flexibility
+modes, the attachment points (secondary seats, device hangers, user points) and the exchange
+file. docs/config.md lists every key; docs/reduction.md explains the method.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from reduction.basis import DAMPING_KINDS
+
+from .schema import _between, _Field, _nonnegative, _one_of, _positive, _rule
+
+__all__ = ["DampingBandConfig", "DampingConfig", "PointConfig", "ReductionConfig",
+           "REDUCTION_SPECS", "SIDES"]
+
+SIDES = ("average", "both")
+
+
+@dataclass(frozen=True)
+class DampingBandConfig:
+    """One row of a per-band damping table: modes up to ``up_to_hz`` take ``ratio``."""
+
+    up_to_hz: float                                # Hz
+    ratio: float
+
+
+@dataclass(frozen=True)
+class DampingConfig:
+    """Modal damping: constant ratio, per-band table or Rayleigh (reduction.basis)."""
+
+    kind: str = "constant"                         # constant | bands | rayleigh
+    ratio: float | None = None                     # None: vehicle.carbody.damping_ratio
+    bands: tuple[DampingBandConfig, ...] = ()      # increasing up_to_hz
+    alpha: float = 0.0                             # 1/s, Rayleigh mass-proportional
+    beta: float = 0.0                              # s, Rayleigh stiffness-proportional
+
+
+@dataclass(frozen=True)
+class PointConfig:
+    """A user attachment point: name, position [x, y, z] (m) and shell patch radius (m)."""
+
+    name: str
+    position: tuple[float, ...]
+    radius: float = 0.3
+
+
+@dataclass(frozen=True)
+class ReductionConfig:
+    """The reduced carbody that ``vehicle.carbody.modes: fe`` couples to the vehicle."""
+
+    n_modes: int = 20                              # elastic modes kept; convergence maximum
+    band_hz: tuple[float, ...] | None = None       # keep modes with low <= f <= high
+    labels: tuple[str, ...] = ()                   # keep modes whose label contains one
+    residual_modes: bool = False                   # add residual-flexibility modes
+    damping: DampingConfig = DampingConfig()
+    sides: str = "average"                         # average | both (secondary seats)
+    seat_y: float = 1.0                            # m, seats at y = -/+ seat_y
+    seat_z: float = 0.0                            # m, floor level
+    hanger_dx: float = 0.5                         # m, hangers at device x -/+ hanger_dx
+    hanger_y: float = 0.5                          # m, and y -/+ hanger_y
+    hanger_z: float = 0.0                          # m
+    radius: float = 0.3                            # m, shell patch radius of every point
+    floor_spacing: float = 0.5                     # m, floor-line points for the outputs
+    points: tuple[PointConfig, ...] = ()           # user points, written to the file
+    node_shapes: bool = True                       # store the full shapes (viewer)
+    file: str | None = None                        # read this reduced body, skip the solve
+
+
+def _band(value):
+    if len(value) != 2 or not 0.0 <= value[0] < value[1]:
+        return "must be [low, high] with 0 <= low < high"
+    return None
+
+
+def _triple(value):
+    return None if len(value) == 3 else "must be [x, y, z]"
+
+
+REDUCTION_SPECS = {
+    DampingBandConfig: (
+        _Field("up_to_hz", "float", _positive),
+        _Field("ratio", "float", _nonnegative),
+    ),
+    DampingConfig: (
+        _Field("kind", "str", _one_of(DAMPING_KINDS)),
+        _Field("ratio", "float", _between(0.0, 1.0), optional=True),
+        _Field("bands", ("list", DampingBandConfig)),
+        _Field("alpha", "float", _nonnegative),
+        _Field("beta", "float", _nonnegative),
+    ),
+    PointConfig: (
+        _Field("name", "str", _rule(bool, "must not be empty")),
+        _Field("position", "floats", _triple),
+        _Field("radius", "float", _positive),
+    ),
+    ReductionConfig: (
+        _Field("n_modes", "int", _between(0, 1000)),
+        _Field("band_hz", "floats", _band, optional=True),
+        _Field("labels", "strs"),
+        _Field("residual_modes", "bool"),
+        _Field("damping", DampingConfig),
+        _Field("sides", "str", _one_of(SIDES)),
+        _Field("seat_y", "float", _nonnegative),
+        _Field("seat_z", "float"),
+        _Field("hanger_dx", "float", _nonnegative),
+        _Field("hanger_y", "float", _nonnegative),
+        _Field("hanger_z", "float"),
+        _Field("radius", "float", _positive),
+        _Field("floor_spacing", "float", _positive),
+        _Field("points", ("list", PointConfig)),
+        _Field("node_shapes", "bool"),
+        _Field("file", "str", _rule(bool, "must not be empty"), optional=True),
+    ),
+}

@@ -1,0 +1,135 @@
+"""Mode-count convergence: the study's contract, its converged count, and a monotone case.
+
+Reference for the monotone case: the static vertical flexibility of a free body at a seat under
+an equilibrated load, sum_i (phi_i(seat))^2 / omega_i^2, is a sum of positive terms, so it grows
+with every mode kept; with the residual-flexibility modes added it equals the inertia-relief
+flexibility (computed without modes) at every count (Craig and Chang).
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+from reduction.basis import modal_damping
+from reduction.reduce import reduce_body, residual_basis
+from studies.cli import main
+from studies.config import parse_config
+from studies.convergence import converged_count, convergence_study
+from studies.modes import modal_analysis
+from studies.reduce import attachment_points
+
+SMALL = {
+    "carbody": {"beam": {"elements": 40}, "reduction": {"n_modes": 8}},
+    "vehicle": {"devices": [{"x": 12.25, "mass": 4500.0, "stiffness": 1.6e5, "damping": 8e3}]},
+    "track": {"speeds_kmh": [200, 300]},
+    "response": {"lines": 400},
+}
+
+
+def test_converged_count_is_the_first_count_that_stays_inside_the_band():
+    counts = np.arange(6)
+    values = np.array([0.5, 0.98, 1.02, 0.995, 1.001, 1.0])
+    assert converged_count(counts, values, 0.01) == 3  # 1.02 at n = 2 is outside
+    assert converged_count(counts, values, 0.03) == 1
+    assert converged_count(counts, np.ones(6), 0.01) == 0
+
+
+@pytest.fixture(scope="module")
+def study():
+    return convergence_study(parse_config(SMALL), tolerance=0.01, mesh=True)
+
+
+def test_study_has_the_contract_keys_and_shapes(study):
+    for suffix in ("", "_residual"):
+        for key in ("rms_centre_mps2", "sperling_centre"):
+            values = np.array(study[key + suffix])
+            assert values.shape == (9, 2), key + suffix  # counts 0..8 x 2 speeds
+            assert np.all(np.isfinite(values)) and np.all(values > 0)
+        assert 0 <= study["converged_n_modes" + suffix] <= 8
+        assert np.array(study["rms_bogie_mps2" + suffix]).shape == (9, 2, 2)
+    assert study["n_modes"] == list(range(9)) and study["speeds_kmh"] == [200.0, 300.0]
+    assert np.array(study["mode_contribution_centre_mps2"]).shape == (8, 2)
+    json.dumps(study)  # JSON-ready
+
+
+def test_the_first_vertical_bending_mode_dominates_the_centre(study):
+    contributions = np.array(study["mode_contribution_centre_mps2"])
+    labels = [m["label"] for m in study["modes"]]
+    assert labels[int(np.argmax(contributions[:, 0]))] == "1st vertical bending"
+    # antisymmetric modes have a node at the centre: no contribution there
+    second = labels.index("2nd vertical bending")
+    assert contributions[second].max() < 1e-9 * contributions.max()
+
+
+def test_residual_modes_bring_the_rigid_count_closer(study):
+    # with no elastic mode kept, the static correction already carries the body's flexibility
+    plain = np.array(study["rms_centre_mps2"])
+    residual = np.array(study["rms_centre_mps2_residual"])
+    assert np.all(np.abs(residual[0] / plain[-1] - 1) < 0.5 * np.abs(plain[0] / plain[-1] - 1))
+
+
+def test_beam_mesh_study_observes_the_fourth_order_of_cubic_elements(study):
+    mesh = study["mesh"]
+    assert mesh["parameter"] == "elements" and mesh["values"] == [10, 20, 40]
+    order = mesh["observed_order"][mesh["labels"].index("1st vertical bending")]
+    assert order == pytest.approx(4.0, abs=0.15)  # Euler-Bernoulli, Hermite cubics: O(h^4)
+    torsion = mesh["observed_order"][mesh["labels"].index("1st torsion")]
+    assert torsion == pytest.approx(2.0, abs=0.1)  # linear torsion elements: O(h^2)
+
+
+def test_static_seat_flexibility_grows_with_every_mode_and_is_exact_with_residual_modes():
+    config = parse_config({**SMALL, "analysis": {"n_modes": 30}})
+    analysis = modal_analysis(config)
+    points = attachment_points(config)
+    seat = points.index(next(p for p in points if p.name == "secondary_1_left"))
+    residual = residual_basis(analysis.model, analysis.modes, points)
+    damping = lambda w: modal_damping(w, "constant", 0.01)  # noqa: E731
+
+    def flexibility(body):
+        return np.sum(body.point_shapes[seat, 2, :] ** 2 / (2 * np.pi * body.frequency_hz) ** 2)
+
+    plain, corrected = [], []
+    for n in range(0, 31, 3):
+        keep = np.arange(n)
+        plain.append(flexibility(reduce_body(analysis.model, analysis.modes, points, keep,
+                                             damping)))
+        corrected.append(flexibility(reduce_body(analysis.model, analysis.modes, points, keep,
+                                                 damping, residual=residual)))
+    plain, corrected = np.array(plain), np.array(corrected)
+    assert np.all(np.diff(plain) >= -1e-18) and plain[-1] > plain[1] > 0
+    exact = _seat_flexibility(residual, points, seat, analysis)
+    np.testing.assert_allclose(corrected, exact, rtol=1e-8)
+    assert plain[-1] < exact  # 30 modes still miss part of the static flexibility
+
+
+def _seat_flexibility(residual, points, seat, analysis):
+    """The seat's own inertia-relief flexibility: its uz under its own unit load."""
+    from reduction.reduce import attachment_matrix
+
+    T = attachment_matrix(analysis.model, points)
+    load_points = [k for k, p in enumerate(points) if not p.name.startswith("floor_")]
+    column = load_points.index(seat)
+    return float((T @ residual.attachment_modes[:, column])[6 * seat + 2])
+
+
+def test_cli_writes_json_markdown_and_plot(tmp_path, capsys):
+    path = tmp_path / "body.yaml"
+    import yaml
+
+    path.write_text(yaml.safe_dump(SMALL))
+    out = tmp_path / "conv.json"
+    assert main(["convergence", str(path), "--json", str(out), "--no-mesh"]) == 0
+    data = json.loads(out.read_text())
+    assert {"n_modes", "speeds_kmh", "rms_centre_mps2", "sperling_centre",
+            "converged_n_modes", "rms_centre_mps2_residual", "sperling_centre_residual",
+            "converged_n_modes_residual"} <= set(data)
+    assert data["mesh"] is None
+    assert (tmp_path / "conv.md").read_text().startswith("# Mode-count convergence")
+    assert (tmp_path / "conv.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "Converged" in capsys.readouterr().out
+
+
+def test_cli_refuses_a_bad_tolerance(capsys):
+    assert main(["convergence", "--tolerance", "2", "--no-mesh"]) == 2
+    assert "tolerance: must be between 0 and 1, got 2" in capsys.readouterr().err
