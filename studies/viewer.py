@@ -1,0 +1,709 @@
+"""Mode shapes in the browser: a meshcat scene, served live on 127.0.0.1 or written as one HTML.
+
+``carbody view [CONFIG] [--mode N ...] [--scale S] [--html OUT] [--port P]`` (docs/viewer.md).
+
+The body is one three.js mesh (:mod:`studies.viewer_geometry`: shell triangles with one vertex
+per FE node, or a box section swept along a beam) sent to the page in a single meshcat
+``set_object`` command: the undeformed positions, and per requested mode a relative *morph
+target* (the mode shape scaled to a peak displacement of ``--scale``, default 5 % of the body
+length) and a vertex colour attribute (viridis of the displacement magnitude). The page's own
+script (``_CONTROLLER``) swings the chosen mode's morph influence as ``sin(2 pi t / 2 s)``, so
+the browser deforms the mesh on the GPU and nothing is streamed; it draws the undeformed body
+as a translucent ghost sharing the geometry, the legend (mode, frequency, label, colour
+scale) and the mode buttons (keys: arrows, digits, space).
+
+The live server is meshcat's own tornado/ZMQ bridge run in this process, with three of its
+defects designed out (shared/notes/viewer-facts.md): it listens on 127.0.0.1 only (its
+``Application.listen`` binds every interface), logs nothing per page load (its stderr
+logging hangs it when piped) and replays a page's scene objects first. Ctrl-C or SIGTERM
+stops the loop and closes the sockets; no child process is started. The ``--html`` file is
+written with no server at all: the same page with meshcat's viewer script inline and each
+command as base64 msgpack, written atomically.
+"""
+
+import importlib.util
+import logging
+import math
+import signal
+from base64 import b64encode
+from dataclasses import dataclass
+from pathlib import Path
+from string import Template
+
+import numpy as np
+
+from .viewer_geometry import (
+    VIRIDIS,
+    beam_box_surface,
+    drawn_modes,
+    shell_surface,
+    split_quads,
+    vertex_displacements,
+)
+
+__all__ = [
+    "LiveServer",
+    "ModeSet",
+    "build_scene",
+    "default_mode",
+    "load_mode_set",
+    "mode_set_from_analysis",
+    "mode_set_from_reduced",
+    "page_html",
+    "pack_commands",
+    "scene_commands",
+    "select_modes",
+    "serve",
+    "surface_of",
+    "view_command",
+    "write_html",
+]
+
+log = logging.getLogger(__name__)
+
+PEAK_FRACTION = 0.05        # default peak displacement of the drawing / body length
+PERIOD_S = 2.0              # period of the drawn oscillation (not the mode's), s
+BODY_PATH = "/meshcat/carbody"
+CAMERA_DIRECTION = np.array([0.35, 0.3, 0.89])   # in meshcat's camera frame (x, z, -y)
+
+
+def _user_error(message):
+    from .cli import UserError  # lazily: cli imports this module's command
+
+    return UserError(message)
+
+
+# ---------------------------------------------------------------- what to draw
+@dataclass(frozen=True)
+class ModeSet:
+    """Mode shapes at the nodes of a body, with what to draw them on.
+
+    Attributes
+    ----------
+    nodes : (n_nodes, 3) float, m
+    node_shapes : (n_nodes, 6, n_modes) float
+        ux, uy, uz (m) and rx, ry, rz (rad) per unit modal coordinate.
+    frequency_hz : (n_modes,) float, Hz
+    labels : tuple of str
+        One per mode (``""`` where unknown).
+    triangles : (n_triangles, 3) int
+        Shell faces, quads already split; may be empty.
+    lines : (n_lines, 2) int
+        Beam elements, drawn as a swept box when there are no triangles; may be empty.
+    section : (float, float), m
+        Width and height of the box drawn along ``lines``.
+    source : str
+        Where the modes come from, for the page title.
+    """
+
+    nodes: np.ndarray
+    node_shapes: np.ndarray
+    frequency_hz: np.ndarray
+    labels: tuple
+    triangles: np.ndarray
+    lines: np.ndarray
+    section: tuple
+    source: str
+
+
+def _connectivity(value, k):
+    return np.zeros((0, k), np.int64) if value is None else np.asarray(value, np.int64)
+
+
+def _section(config):
+    beam = config.carbody.beam
+    return (float(beam.section_width), float(beam.section_height))
+
+
+def mode_set_from_analysis(result):
+    """The modes of a :func:`studies.modes.modal_analysis` result.
+
+    Parameters
+    ----------
+    result : studies.modes.ModalAnalysis
+
+    Returns
+    -------
+    ModeSet
+        Beam models give ``lines`` (their elements), shell and mesh models ``triangles``
+        (quads split); ring-frame beams of shells lie on the shell and are not drawn.
+    """
+    mesh, modes = result.model.mesh, result.modes
+    nodes = np.asarray(mesh.nodes, float)
+    n_modes = modes.shapes.shape[1]
+    labels = tuple(modes.labels) or ("",) * n_modes
+    if hasattr(mesh, "quads"):
+        triangles = np.concatenate([split_quads(mesh.quads), _connectivity(mesh.triangles, 3)])
+        lines = _connectivity(None, 2)
+    else:
+        triangles, lines = _connectivity(None, 3), _connectivity(mesh.elements, 2)
+    return ModeSet(nodes, modes.shapes.reshape(len(nodes), 6, n_modes), modes.frequency_hz,
+                   labels, triangles, lines, _section(result.config),
+                   f"{Path(str(result.config.source)).name} ({result.config.carbody.model})")
+
+
+def mode_set_from_reduced(body, section, source="reduced body"):
+    """The modes of a reduced-body exchange file (``reduction.export.ReducedBody``).
+
+    Draws the file's ``triangles``, else its ``lines``; a file with neither but with collinear
+    nodes (a beam body) is drawn as a chain of its nodes in order.
+
+    Parameters
+    ----------
+    body : reduction.export.ReducedBody
+        With ``nodes`` and ``node_shapes``.
+    section : (float, float), m
+        Box section drawn along lines.
+    source : str
+
+    Returns
+    -------
+    ModeSet
+
+    Raises
+    ------
+    studies.cli.UserError
+        No node shapes, or nothing to draw them on.
+    """
+    nodes, shapes = getattr(body, "nodes", None), getattr(body, "node_shapes", None)
+    if nodes is None or shapes is None:
+        raise _user_error(f"{source}: the reduced-body file has no nodes/node_shapes to draw")
+    nodes = np.asarray(nodes, float)
+    frequency_hz = np.asarray(body.frequency_hz, float)
+    labels = tuple(getattr(body, "labels", None) or ("",) * len(frequency_hz))
+    triangles = _connectivity(getattr(body, "triangles", None), 3)
+    lines = _connectivity(getattr(body, "lines", None), 2)
+    if not len(triangles) and not len(lines):
+        if not _collinear(nodes):
+            raise _user_error(f"{source}: the reduced-body file has no triangles or lines "
+                              "to draw its nodes with (write it with the mesh connectivity)")
+        lines = np.column_stack([np.arange(len(nodes) - 1), np.arange(1, len(nodes))])
+    return ModeSet(nodes, np.asarray(shapes, float), frequency_hz, labels, triangles, lines,
+                   tuple(section), source)
+
+
+def _collinear(nodes):
+    if len(nodes) < 2:
+        return False
+    centred = nodes - nodes.mean(axis=0)
+    s = np.linalg.svd(centred, compute_uv=False)
+    return bool(s[0] > 0 and s[1] <= 1e-9 * s[0])
+
+
+def _reduction_file(config):
+    """The configured reduction file if it exists (relative to the config's folder too)."""
+    name = getattr(getattr(config.carbody, "reduction", None), "file", None)
+    if not name:
+        return None
+    candidates = [Path(name)]
+    if not Path(name).is_absolute() and Path(str(config.source)).is_file():
+        candidates.append(Path(str(config.source)).parent / name)
+    for path in candidates:
+        for suffix in ("", ".yaml", ".npz"):
+            if (path.parent / (path.name + suffix)).is_file():
+                return path
+    log.info("carbody.reduction.file %s does not exist yet: solving the modes", name)
+    return None
+
+
+def load_mode_set(config):
+    """The modes to draw: from the configured reduction file if it has node shapes, else solved.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+
+    Returns
+    -------
+    ModeSet
+    """
+    path = _reduction_file(config)
+    if path is not None:
+        from reduction.export import ReducedFileError, read_reduced
+
+        try:
+            body = read_reduced(path)
+        except ReducedFileError as e:
+            raise _user_error(f"carbody.reduction.file: {e}") from e
+        if getattr(body, "node_shapes", None) is not None:
+            return mode_set_from_reduced(body, _section(config), f"{path.name} (reduced)")
+        log.warning("%s has no node shapes: solving the modes instead", path)
+    from .modes import modal_analysis
+
+    return mode_set_from_analysis(modal_analysis(config))
+
+
+def surface_of(mode_set):
+    """The :class:`~studies.viewer_geometry.Surface` of a mode set (triangles, else a box)."""
+    if len(mode_set.triangles):
+        return shell_surface(mode_set.nodes, triangles=mode_set.triangles)
+    if len(mode_set.lines):
+        return beam_box_surface(mode_set.nodes, mode_set.lines, *mode_set.section)
+    raise _user_error(f"{mode_set.source}: nothing to draw (no triangles and no lines)")
+
+
+def default_mode(labels):
+    """1-based number of the first mode labelled vertical bending, else 1."""
+    return next((i + 1 for i, label in enumerate(labels) if "vertical bending" in label), 1)
+
+
+def select_modes(labels, requested):
+    """0-based indices of the requested 1-based elastic modes, in order, without repeats.
+
+    Raises
+    ------
+    studies.cli.UserError
+        A number outside 1 .. ``len(labels)``.
+    """
+    if not requested:
+        return [default_mode(labels) - 1]
+    n = len(labels)
+    for number in requested:
+        if not 1 <= number <= n:
+            raise _user_error(f"--mode {number}: the body has {n} elastic modes "
+                              f"(analysis.n_modes), allowed 1 to {n}")
+    return list(dict.fromkeys(number - 1 for number in requested))
+
+
+# ---------------------------------------------------------------- the meshcat scene
+_EXT = {np.dtype(np.uint8): ("Uint8Array", 0x12), np.dtype(np.uint16): ("Uint16Array", 0x14),
+        np.dtype(np.uint32): ("Uint32Array", 0x16), np.dtype(np.float32): ("Float32Array", 0x17)}
+
+
+def _attribute(array, normalized=False, name=None):
+    """A three.js buffer attribute as meshcat's msgpack extension types carry it."""
+    import umsgpack
+
+    array = np.ascontiguousarray(array)
+    typename, code = _EXT[array.dtype]
+    data = {"itemSize": array.shape[1] if array.ndim == 2 else 1, "type": typename,
+            "array": umsgpack.Ext(code, array.tobytes()), "normalized": normalized}
+    if name is not None:
+        data["name"] = name
+    return data
+
+
+def _uuid(name):
+    import uuid
+
+    return str(uuid.uuid5(uuid.NAMESPACE_URL, f"carbody/{name}"))
+
+
+def scene_commands(surface, morphs, colours, info):
+    """The meshcat commands of the scene: the body mesh, then camera, lights and backdrop.
+
+    Parameters
+    ----------
+    surface : studies.viewer_geometry.Surface
+    morphs : (n_modes, n_vertices, 3) float32, m
+    colours : (n_modes, n_vertices, 3) uint8
+    info : dict
+        JSON-ready legend data, stored as ``userData.carbody`` of the mesh.
+
+    Returns
+    -------
+    list of dict
+        Lowered commands (meshcat's wire format), the ``set_object`` first.
+    """
+    vertices = surface.vertices
+    low, high = vertices.min(axis=0), vertices.max(axis=0)
+    centre, extent = 0.5 * (low + high), float(max(np.max(high - low), 1e-9))
+    radius = 0.5 * float(np.linalg.norm(high - low)) or extent
+    index_type = np.uint16 if len(vertices) <= 0xFFFF else np.uint32
+    attributes = {"position": _attribute((vertices - centre).astype(np.float32)),
+                  "color": _attribute(colours[0], normalized=True)}
+    attributes.update({f"color_{k}": _attribute(c, normalized=True)
+                       for k, c in enumerate(colours[1:], start=1)})
+    geometry = {"uuid": _uuid("geometry"), "type": "BufferGeometry", "data": {
+        "attributes": attributes,
+        "index": _attribute(surface.triangles.astype(index_type).ravel()),
+        "morphAttributes": {"position": [_attribute(m, name=f"mode {d['mode']}")
+                                         for m, d in zip(morphs, info["modes"], strict=True)]},
+        "morphTargetsRelative": True}}
+    material = {"uuid": _uuid("material"), "type": "MeshLambertMaterial", "color": 0xFFFFFF,
+                "vertexColors": True, "side": 2, "shininess": 12}
+    body = {"metadata": {"version": 4.5, "type": "Object"}, "geometries": [geometry],
+            "materials": [material],
+            "object": {"uuid": _uuid("object"), "type": "Mesh", "name": "carbody",
+                       "geometry": geometry["uuid"], "material": material["uuid"],
+                       "matrix": np.eye(4).ravel().tolist(), "userData": {"carbody": info}}}
+    camera = "/Cameras/default/rotated/<object>"   # y up in this frame: (x, z, -y) of the body
+    # three-quarter view from -y, the bounding sphere inside meshcat's 75 degree vertical view
+    eye = CAMERA_DIRECTION / np.linalg.norm(CAMERA_DIRECTION) * radius / np.sin(np.radians(37.5))
+    properties = [("/Grid", "visible", False), ("/Axes", "visible", False),
+                  ("/Background", "visible", False),
+                  (camera, "position", eye.tolist()),
+                  (camera, "near", extent / 1000.0), (camera, "far", 50.0 * extent)]
+    for name, sign in (("PointLightPositiveX", -1.0), ("PointLightNegativeX", 1.0)):
+        light = f"/Lights/{name}/<object>"
+        properties += [(light, "position", [sign * extent, sign * extent, extent]),
+                       (light, "distance", 0.0)]
+    return [{"type": "set_object", "path": BODY_PATH, "object": body}] + [
+        {"type": "set_property", "path": p, "property": k, "value": v} for p, k, v in properties]
+
+
+def pack_commands(commands):
+    """Encode each lowered command with msgpack, as meshcat sends it: list of bytes."""
+    import umsgpack
+
+    return [umsgpack.packb(c) for c in commands]
+
+
+# ---------------------------------------------------------------- the page
+_STYLE = """body{margin:0;background:#fff;font:13px/1.35 system-ui,sans-serif}
+#meshcat-pane{width:100vw;height:100vh;overflow:hidden}
+#carbody-legend{position:absolute;left:8px;top:8px;max-width:340px;padding:8px 10px;
+background:rgba(255,255,255,.9);border:1px solid #ccc;border-radius:4px}
+#carbody-legend button.mode{display:block;width:100%;text-align:left;margin:2px 0;
+border:1px solid #bbb;background:#f6f6f6;cursor:pointer;font:inherit;padding:2px 5px}
+#carbody-legend button.mode.on{background:#2a788e;color:#fff;border-color:#2a788e}
+#carbody-bar{height:12px;margin-top:6px;border:1px solid #999}
+#carbody-ticks{display:flex;justify-content:space-between;font-size:11px}
+#carbody-legend .note{font-size:11px;color:#555;margin-top:4px}"""
+
+_CONTROLLER = """(function () {
+"use strict";
+var THREE = MeshCat.THREE, legend = document.getElementById("carbody-legend");
+var state = {mesh: null, mode: 0, playing: true, phase: 0, frames: 0, firstFrameMs: null,
+             info: null, colours: [], t0: performance.now(), frameAtAttach: 0};
+window.carbody = state;
+function findBody() {
+  var node = viewer.scene_tree.children.meshcat;
+  node = node && node.children.carbody;
+  node = node && node.children["<object>"];
+  return node && node.object && node.object.isMesh ? node.object : null;
+}
+function el(tag, text, cls) {
+  var e = document.createElement(tag);
+  if (text !== undefined) e.textContent = text;
+  if (cls) e.className = cls;
+  return e;
+}
+function describe(m) {
+  return "mode " + m.mode + " \\u00b7 " + m.frequency_hz.toFixed(2) + " Hz" +
+    (m.label ? " \\u00b7 " + m.label : "");
+}
+function attach(mesh) {
+  var info = mesh.userData.carbody, g = mesh.geometry;
+  state.mesh = mesh; state.info = info; state.frameAtAttach = viewer.renderer.info.render.frame;
+  state.colours = info.modes.map(function (m, k) {
+    return g.getAttribute(k === 0 ? "color" : "color_" + k); });
+  var ghost = new THREE.Mesh(g, new THREE.MeshBasicMaterial({color: 0x8a9096, transparent: true,
+    opacity: 0.18, depthWrite: false, side: THREE.DoubleSide, polygonOffset: true,
+    polygonOffsetFactor: 2, polygonOffsetUnits: 2}));   // behind the body where they touch
+  ghost.name = "undeformed"; mesh.add(ghost); state.ghost = ghost;
+  legend.textContent = "";
+  legend.appendChild(el("b", info.title));
+  info.modes.forEach(function (m, k) {
+    var b = el("button", describe(m), "mode");
+    b.id = "carbody-mode-" + k; b.onclick = function () { setMode(k); };
+    legend.appendChild(b);
+  });
+  var bar = el("div"); bar.id = "carbody-bar";
+  bar.style.background = "linear-gradient(to right," + info.colormap.join(",") + ")";
+  legend.appendChild(bar);
+  var ticks = el("div"); ticks.id = "carbody-ticks";
+  [0, 0.5, 1].forEach(function (f) {
+    ticks.appendChild(el("span", (f * info.peak_m).toPrecision(3) + (f === 1 ? " m" : ""))); });
+  legend.appendChild(ticks);
+  state.note = el("div", "", "note"); legend.appendChild(state.note);
+  var label = el("label", "", "note"), box = el("input");
+  box.type = "checkbox"; box.checked = true; box.id = "carbody-ghost";
+  box.onchange = function () { ghost.visible = box.checked; viewer.set_dirty(); };
+  label.appendChild(box); label.appendChild(document.createTextNode(" undeformed body"));
+  legend.appendChild(label);
+  setMode(0);
+}
+function setMode(k) {
+  var m = state.info.modes[k];
+  state.mode = k;
+  state.mesh.geometry.setAttribute("color", state.colours[k]);
+  state.mesh.morphTargetInfluences.fill(0);
+  Array.prototype.forEach.call(legend.querySelectorAll("button.mode"), function (b, i) {
+    b.classList.toggle("on", i === k); });
+  state.note.textContent = "colour: |displacement| of the drawing; mode shape (unit modal " +
+    "mass) \\u00d7 " + m.scale.toPrecision(3) + " m, peak " + state.info.peak_m.toPrecision(3) +
+    " m; drawn period " + state.info.period_s + " s (" + m.frequency_hz.toFixed(2) +
+    " Hz in reality); keys: \\u2190 \\u2192 digits, space pauses";
+  viewer.set_dirty();
+}
+state.setMode = setMode;
+state.pause = function (phase) { state.playing = false; state.phase = phase; };
+state.play = function () { state.t0 = performance.now() - 1000 * state.info.period_s *
+  state.phase / (2 * Math.PI); state.playing = true; };
+document.addEventListener("keydown", function (e) {
+  if (!state.mesh) return;
+  var n = state.info.modes.length, k = state.mode;
+  if (e.key === "ArrowRight" || e.key === "ArrowDown") setMode((k + 1) % n);
+  else if (e.key === "ArrowLeft" || e.key === "ArrowUp") setMode((k + n - 1) % n);
+  else if (e.key >= "1" && e.key <= "9" && +e.key <= n) setMode(+e.key - 1);
+  else if (e.key === " ") { if (state.playing) state.pause(state.phase); else state.play(); }
+});
+function tick(now) {
+  requestAnimationFrame(tick);
+  var mesh = findBody();
+  if (!mesh || !mesh.userData.carbody) return;
+  if (mesh !== state.mesh) attach(mesh);
+  if (state.playing) state.phase = 2 * Math.PI * (now - state.t0) / (1000 * state.info.period_s);
+  state.mesh.morphTargetInfluences[state.mode] = Math.sin(state.phase);
+  viewer.set_dirty();
+  state.frames++;
+  if (state.firstFrameMs === null && viewer.renderer.info.render.frame > state.frameAtAttach)
+    state.firstFrameMs = performance.now();
+}
+requestAnimationFrame(tick);
+})();"""
+
+_PAGE = Template("""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>$title</title><link rel="icon" href="data:,">
+<style>$style</style></head>
+<body><div id="meshcat-pane"></div>
+<div id="carbody-legend"><b>$title</b><div>loading the mesh ...</div></div>
+$commands$viewer_script
+<script>var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+$start</script>
+<script>$controller</script>
+</body></html>
+""")
+
+_FEED = """document.querySelectorAll("script.carbody-command").forEach(function (e) {
+  var text = atob(e.textContent), bytes = new Uint8Array(text.length);
+  for (var i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
+  viewer.handle_command_bytearray(bytes);
+});"""
+
+
+def _viewer_js_path():
+    spec = importlib.util.find_spec("meshcat")
+    return Path(spec.submodule_search_locations[0]) / "viewer" / "dist" / "main.min.js"
+
+
+def page_html(title, packed=None):
+    """The viewer page: static (``packed`` commands inline, no network) or live (websocket).
+
+    Parameters
+    ----------
+    title : str
+    packed : list of bytes, optional
+        msgpack commands (:func:`pack_commands`); None for the live server's page, which
+        loads ``main.min.js`` beside it and connects to its websocket.
+
+    Returns
+    -------
+    str
+    """
+    import html
+
+    if packed is None:
+        commands, script = "", '<script src="main.min.js"></script>'
+        start = "viewer.connect();"
+    else:
+        commands = "".join(f'<script type="application/octet-stream" class="carbody-command">'
+                           f"{b64encode(p).decode('ascii')}</script>\n" for p in packed)
+        script = f"<script>{_viewer_js_path().read_text(encoding='utf-8')}</script>"
+        start = _FEED
+    return _PAGE.substitute(title=html.escape(title), style=_STYLE, commands=commands,
+                            viewer_script=script, start=start, controller=_CONTROLLER)
+
+
+def write_html(path, title, packed):
+    """Write the self-contained page atomically (temporary file, then rename)."""
+    from reduction.export import write_bytes_atomic
+
+    write_bytes_atomic(path, page_html(title, packed).encode("utf-8"))
+
+
+# ---------------------------------------------------------------- the live server
+def _bridge(page, port):
+    """The meshcat ZMQ/websocket bridge, bound to 127.0.0.1, quiet, serving our page."""
+    import warnings
+
+    import tornado.web
+
+    with warnings.catch_warnings():    # meshcat 0.3.2 imports pyzmq's deprecated ioloop module
+        warnings.simplefilter("ignore", DeprecationWarning)
+        from meshcat.servers import zmqserver as mz
+
+    class LoopbackApplication(tornado.web.Application):
+        def listen(self, port, address="127.0.0.1", **kwargs):
+            self.http_server = super().listen(port, address=address, **kwargs)
+            return self.http_server
+
+    class QuietWebSocket(mz.WebSocketHandler):
+        def open(self):
+            self.bridge.websocket_pool.add(self)
+            self.bridge.send_scene(self)
+
+        def on_close(self):
+            self.bridge.websocket_pool.discard(self)
+
+    class Page(tornado.web.RequestHandler):
+        def get(self):
+            self.set_header("Cache-Control", "no-store")
+            self.set_header("Content-Type", "text/html; charset=utf-8")
+            self.write(page)
+
+    class Bridge(mz.ZMQWebSocketBridge):
+        def make_app(self):
+            return LoopbackApplication([
+                (r"/static/(?:index\.html)?", Page),
+                (r"/static/(.*)", mz.StaticFileHandlerNoCache,
+                 {"path": mz.VIEWER_ROOT, "default_filename": mz.VIEWER_HTML}),
+                (r"/", QuietWebSocket, {"bridge": self})])
+
+        def send_scene(self, websocket):
+            nodes = list(mz.walk(self.tree))        # objects first, animations last
+            for data in ([n.object for n in nodes if n.object is not None]
+                         + [p for n in nodes for p in n.properties]
+                         + [n.transform for n in nodes if n.transform is not None]
+                         + [n.animation for n in nodes if n.animation is not None]):
+                websocket.write_message(data, binary=True)
+
+    # the ZMQ command socket on a free loopback port chosen by the system
+    return Bridge(zmq_url="tcp://127.0.0.1:*", host="127.0.0.1", port=port), mz
+
+
+class LiveServer:
+    """The scene served on ``http://127.0.0.1:PORT/static/`` by meshcat's bridge (see top).
+
+    Construct and :meth:`run` in one thread; :meth:`stop` may be called from any thread.
+
+    Parameters
+    ----------
+    title : str
+    commands : list of dict
+        Lowered commands (:func:`scene_commands`), stored as the scene every new page gets.
+    port : int, optional
+        Default: the first free port from 7000.
+
+    Raises
+    ------
+    studies.cli.UserError
+        The port is taken.
+    """
+
+    def __init__(self, title, commands, port=None):
+        import asyncio
+
+        loop = asyncio.new_event_loop()
+        asyncio.set_event_loop(loop)
+        try:
+            self._bridge, mz = _bridge(page_html(title), port)
+        except OSError as e:
+            loop.close()
+            raise _user_error(f"--port {port}: cannot listen on 127.0.0.1 ({e.strerror})") from e
+        for command, data in zip(commands, pack_commands(commands), strict=True):
+            node = mz.find_node(self._bridge.tree, [p for p in command["path"].split("/") if p])
+            if command["type"] == "set_object":
+                node.object = data
+            else:
+                node.properties.append(data)
+        self.url = f"http://127.0.0.1:{self._bridge.fileserver_port}/static/"
+        self._loop = self._bridge.ioloop
+
+    def run(self):
+        """Serve until :meth:`stop`, then close every socket."""
+        bridge = self._bridge
+        try:
+            self._loop.start()
+        finally:
+            for websocket in list(bridge.websocket_pool):
+                websocket.close()
+            bridge.app.http_server.stop()
+            bridge.zmq_stream.close()
+            bridge.zmq_socket.close(linger=0)
+            self._loop.close(all_fds=False)
+
+    def stop(self):
+        """Make :meth:`run` return (thread-safe)."""
+        self._loop.add_callback(self._loop.stop)
+
+
+def serve(title, commands, port=None, on_ready=None):
+    """Serve the scene from the main thread until SIGINT (Ctrl-C) or SIGTERM.
+
+    Parameters
+    ----------
+    title, commands, port
+        As for :class:`LiveServer`.
+    on_ready : callable(str), optional
+        Called with the page URL once the server listens.
+    """
+    server = LiveServer(title, commands, port)
+    loop = server._loop
+    previous = {s: signal.signal(s, lambda *_: loop.add_callback_from_signal(loop.stop))
+                for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        if on_ready is not None:
+            on_ready(server.url)
+        server.run()
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+
+# ---------------------------------------------------------------- the command
+def _checked_options(args):
+    scale, port = getattr(args, "scale", None), getattr(args, "port", None)
+    if scale is not None and not (math.isfinite(scale) and scale > 0):
+        raise _user_error(f"--scale {scale}: must be a positive length in m")
+    if port is not None and not 1 <= port <= 65535:
+        raise _user_error(f"--port {port}: must be 1 to 65535")
+    html = getattr(args, "html", None)
+    if html is not None and not Path(html).parent.resolve().is_dir():
+        raise _user_error(f"--html {html}: the folder {Path(html).parent} does not exist")
+
+
+def build_scene(mode_set, modes=None, scale=None):
+    """Surface, scaled modes and commands of the chosen modes of a mode set.
+
+    Parameters
+    ----------
+    mode_set : ModeSet
+    modes : list of int, optional
+        1-based elastic mode numbers; default :func:`default_mode`.
+    scale : float, optional
+        Peak displacement of the drawing, m; default 5 % of the body's largest extent.
+
+    Returns
+    -------
+    (str, list of dict)
+        The page title and the lowered commands.
+    """
+    chosen = select_modes(mode_set.labels, modes)
+    surface = surface_of(mode_set)
+    extent = float(np.max(np.ptp(surface.vertices, axis=0)))
+    peak = scale if scale is not None else PEAK_FRACTION * extent
+    morphs, colours, factors = drawn_modes(
+        vertex_displacements(surface, mode_set.node_shapes[:, :, chosen]), peak)
+    title = f"carbody modes: {mode_set.source}"
+    info = {"title": title, "peak_m": peak, "period_s": PERIOD_S, "source": mode_set.source,
+            "n_nodes": len(mode_set.nodes), "n_vertices": len(surface.vertices),
+            "colormap": ["#%02x%02x%02x" % tuple(int(c) for c in rgb) for rgb in VIRIDIS],
+            "modes": [{"mode": i + 1, "frequency_hz": float(mode_set.frequency_hz[i]),
+                       "label": mode_set.labels[i], "scale": float(f)}
+                      for i, f in zip(chosen, factors, strict=True)]}
+    return title, scene_commands(surface, morphs, colours, info)
+
+
+def view_command(args):
+    """``carbody view``: write ``--html OUT`` or serve live until Ctrl-C (docs/viewer.md)."""
+    from .config import load_config
+
+    _checked_options(args)
+    mode_set = load_mode_set(load_config(args.config))
+    title, commands = build_scene(mode_set, args.mode, args.scale)
+    if args.html:
+        try:
+            write_html(args.html, title, pack_commands(commands))
+        except OSError as e:
+            raise _user_error(f"--html {args.html}: cannot write ({e.strerror or e})") from e
+        print(f"wrote {args.html}")
+        return
+
+    def ready(url):
+        print(f"serving {url}  (127.0.0.1 only; Ctrl-C stops)", flush=True)
+
+    serve(title, commands, args.port, ready)
+    print("stopped", flush=True)
+
