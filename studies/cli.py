@@ -8,6 +8,7 @@ Usage::
     carbody export-inp CONFIG OUT.inp     a CalculiX/Abaqus deck of a shell carbody
     carbody compare-beam CONFIG           a shell body's global modes beside its equivalent beam
     carbody reduce [CONFIG] --out FILE    the carbody reduced to its attachment points (.npz+.yaml)
+    carbody ride [CONFIG] [--json OUT]    ride comfort of the configured vehicle
     carbody convergence [CONFIG] --json OUT   comfort against the number of modes kept
     carbody view [CONFIG] [--html OUT]    animated mode shapes in the browser
 
@@ -122,6 +123,13 @@ def _with_reduction(config, **changes):
         config, carbody=dataclasses.replace(config.carbody, reduction=reduction))
 
 
+def _ride(args):
+    from .ride import comfort_summary, format_comfort
+
+    summary = comfort_summary(load_config(args.config))
+    _report(format_comfort(summary), summary, args.json)
+
+
 def _convergence(args):
     from .convergence import convergence_study, format_convergence, write_convergence
 
@@ -200,6 +208,11 @@ def _parser():
                           default=None, help="add residual-flexibility modes")
     residual.add_argument("--no-residual-modes", dest="residual_modes", action="store_false")
     reduce.set_defaults(run=_reduce)
+
+    ride = commands.add_parser("ride", help="ride comfort of the configured vehicle")
+    ride.add_argument("config", nargs="?", help="YAML file (default: the built-in vehicle)")
+    ride.add_argument("--json", metavar="OUT", help="also write the results as JSON")
+    ride.set_defaults(run=_ride)
 
     convergence = commands.add_parser("convergence",
                                       help="ride comfort against the number of modes kept")

@@ -9,9 +9,11 @@ and each mode's share of the centre acceleration (the RMS of its term ``phi_i(x)
 full count). The converged count is the smallest n from which every result, at every speed and
 point, stays within ``tolerance`` of the result with the most modes.
 
-The mesh study solves the body at three element sizes in the ratio 2 (beams: elements
-n/4, n/2, n; shells: element_size 2^(1/2) h, h, 2^(-1/2) h) and reports the frequencies of the
-global modes, matched by label, with the observed order ``log(d_12 / d_23) / log(r)``.
+The mesh study solves the body at three meshes, each finer by a constant ratio r (beams:
+elements n/4, n/2, n, r = 2; shells: element_size h, h/2^(1/2), h/2, r = 2^(1/2), the configured
+mesh being the coarsest because shell bodies at the usual 0.25 m are not yet in the asymptotic
+range) and reports the frequencies of the global modes, matched by label, with the observed
+order ``log(d_12 / d_23) / log(r)``.
 """
 
 import dataclasses
@@ -30,7 +32,7 @@ from reduction.reduce import reduce_body, residual_basis
 from .config import ConfigError
 from .io import write_json_atomic, write_text_atomic
 from .modes import modal_analysis
-from .reduce import attachment_points, damping_function, reduction_source
+from .reduce import attachment_points, damping_function, reduction_source, warn_residual_in_band
 from .ride import frequency_grid, ride_study, track_input_psd
 from .vehicle_model import build_vehicle
 
@@ -154,6 +156,7 @@ def convergence_study(config, tolerance=0.01, mesh=True):
         residual_hz.append(body_r.frequency_hz[n:].tolist())
         with_residual.append(_ride(config, build_vehicle(fe_config, reduced=body_r)))
     contributions = _mode_contributions(config, build_vehicle(fe_config, reduced=full))
+    warn_residual_in_band(residual_hz[-1], config.response.band_hz)
 
     result = {"schema": SCHEMA, "source": str(config.source), "model": config.carbody.model,
               "n_dof": int(analysis.model.K.shape[0]), "tolerance": tolerance,
@@ -204,7 +207,7 @@ def mesh_convergence(config, analysis=None, n_tracked=6):
     ----------
     config : studies.config.Config
     analysis : studies.modes.ModalAnalysis, optional
-        The solve at the config's own mesh (the finest for beams, the middle for shells).
+        The solve at the config's own mesh (the finest for beams, the coarsest for shells).
     n_tracked : int
         How many of the lowest labelled modes to follow.
 
@@ -217,7 +220,7 @@ def mesh_convergence(config, analysis=None, n_tracked=6):
     model = config.carbody.model
     if model == "mesh":
         return None
-    factors = (0.25, 0.5, 1.0) if model == "beam" else (2 ** -0.5, 1.0, 2 ** 0.5)
+    factors = (0.25, 0.5, 1.0) if model == "beam" else (1.0, 2 ** 0.5, 2.0)
     runs = []
     for factor in factors:
         if factor == 1.0 and analysis is not None:
@@ -225,8 +228,8 @@ def mesh_convergence(config, analysis=None, n_tracked=6):
         else:
             runs.append(modal_analysis(_refined(config, factor)))
     base = runs[factors.index(1.0)]
-    labels = [label for label in base.modes.labels
-              if "local" not in label and "residual" not in label][:n_tracked]
+    # global modes first (local panel modes are many, close together and swap order)
+    labels = sorted(base.modes.labels, key=lambda label: "local" in label)[:n_tracked]
     table = np.full((3, len(labels)), np.nan)
     for i, run in enumerate(runs):
         for j, label in enumerate(labels):

@@ -122,7 +122,26 @@ def reduce_config(config, analysis=None, device_x=None):
                            source=reduction_source(config, analysis.model))
     except ValueError as e:  # a patch without enough nodes
         raise ConfigError(f"carbody.reduction: {e}") from e
+    if residual is not None:
+        warn_residual_in_band(body.frequency_hz[len(body.frequency_hz) - residual_count(body):],
+                              config.response.band_hz)
     return body, analysis
+
+
+def residual_count(body):
+    """Number of residual-flexibility modes in a reduced body (by label)."""
+    return sum(1 for label in body.labels if label.startswith("residual flexibility"))
+
+
+def warn_residual_in_band(frequency_hz, band_hz):
+    """Log a warning when re-solved residual modes fall inside the response band."""
+    inside = [f for f in frequency_hz if f <= band_hz[1]]
+    if inside:
+        log.warning("%d residual-flexibility mode(s) at %.1f-%.1f Hz lie inside the response band "
+                    "(up to %g Hz): there they resonate like modes of their own and the static "
+                    "correction becomes approximate; keep more modes or narrow "
+                    "response.band_hz (docs/reduction.md)", len(inside), min(inside),
+                    max(inside), band_hz[1])
 
 
 def fe_reduced_body(config, device_x=None):

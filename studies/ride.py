@@ -131,3 +131,63 @@ def ride_study(system, wheelset_x, spectrum, speeds_kmh, band_hz=(0.3, 100.0), l
         acceleration_outputs=accelerations,
         convention=convention,
     )
+
+
+def comfort_summary(config, vehicle=None):
+    """RMS, Sperling and EN 12299 comfort at the body centre and over each bogie, per speed.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+    vehicle : coupling.parameters.Vehicle, optional
+        Default: the config's (studies.vehicle_model.build_vehicle).
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``speeds_kmh``, ``points`` (names and x), ``rms_mps2``, ``sperling``,
+        ``comfort_nmv`` (speed x point), the carbody's modes.
+    """
+    from coupling.state_space import acceleration, vehicle_state_space
+    from coupling.track import track_spectrum
+    from coupling.vehicle import vehicle_matrices
+
+    from .vehicle_model import build_vehicle
+
+    vehicle = vehicle or build_vehicle(config)
+    length = config.carbody.length
+    points = [("centre", 0.5 * length)] + [(f"over bogie {j + 1}", b.x)
+                                           for j, b in enumerate(vehicle.bogies)]
+    system = vehicle_state_space(vehicle_matrices(vehicle), [acceleration(x) for _, x in points])
+    r = config.response
+    result = ride_study(system, vehicle.wheelset_x, track_spectrum(config.track.spectrum),
+                        config.track.speeds_kmh, r.band_hz, r.lines, r.convention)
+    body = vehicle.carbody
+    return {
+        "schema": "carbody.ride/1", "source": str(config.source),
+        "carbody_modes": config.vehicle.carbody.modes, "convention": r.convention,
+        "spectrum": config.track.spectrum,
+        "speeds_kmh": result.speeds_kmh.tolist(),
+        "points": [{"name": n, "x": float(x)} for n, x in points],
+        "rms_mps2": result.rms.tolist(), "sperling": result.sperling.tolist(),
+        "comfort_nmv": result.comfort.tolist(),
+        "modes": [{"frequency_hz": float(w / (2 * np.pi)), "damping_ratio": float(z),
+                   "label": str(label)} for w, z, label in
+                  zip(body.omega, body.damping_ratios, body.labels or [""] * body.n_modes,
+                      strict=True)],
+    }
+
+
+def format_comfort(summary):
+    """Plain-text table of :func:`comfort_summary`."""
+    names = [p["name"] for p in summary["points"]]
+    lines = [f"Ride on {summary['spectrum']} ({summary['convention']} convention), carbody "
+             f"modes: {summary['carbody_modes']} ({len(summary['modes'])} elastic)",
+             f"{'km/h':>6}  " + "  ".join(f"{'RMS ' + n:>18}" for n in names) + "  "
+             + "  ".join(f"{'Wz ' + n:>16}" for n in names)]
+    for k, v in enumerate(summary["speeds_kmh"]):
+        rms = "  ".join(f"{a:18.4f}" for a in summary["rms_mps2"][k])
+        wz = "  ".join(f"{w:16.3f}" for w in summary["sperling"][k])
+        lines.append(f"{v:6.0f}  {rms}  {wz}")
+    lines.append("RMS vertical acceleration in m/s^2; Wz: Sperling ride index")
+    return "\n".join(lines)

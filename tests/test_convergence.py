@@ -133,3 +133,19 @@ def test_cli_writes_json_markdown_and_plot(tmp_path, capsys):
 def test_cli_refuses_a_bad_tolerance(capsys):
     assert main(["convergence", "--tolerance", "2", "--no-mesh"]) == 2
     assert "tolerance: must be between 0 and 1, got 2" in capsys.readouterr().err
+
+
+def test_shell_mesh_study_refines_from_the_configured_size():
+    from studies.convergence import mesh_convergence
+
+    config = parse_config({"carbody": {"model": "shell", "length": 8.0, "shell": {
+        "width": 2.0, "height": 2.0, "element_size": 0.5, "end_walls": True}},
+        "analysis": {"n_modes": 6}})
+    mesh = mesh_convergence(config, n_tracked=3)
+    assert mesh["parameter"] == "element_size"
+    np.testing.assert_allclose(mesh["values"], [0.5, 0.5 / 2**0.5, 0.25])
+    table = np.array(mesh["frequencies_hz"])
+    assert table.shape == (3, 3) and np.all(np.isfinite(table))
+    # refinement softens a displacement-based model: frequencies do not rise (Rayleigh-Ritz)
+    # beyond the noise of matching modes by label; the changes are small at these sizes
+    assert np.all(np.abs(table[2] / table[0] - 1) < 0.1)

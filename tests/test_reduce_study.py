@@ -104,3 +104,18 @@ def test_a_reduced_file_of_another_length_is_refused(tmp_path):
                                 "reduction": {"file": str(tmp_path / "red.yaml")}}}
     with pytest.raises(ConfigError, match="the reduced body is 24.5 m long, carbody.length is 20"):
         build_vehicle(parse_config(data))
+
+
+def test_ride_command_runs_the_chain_from_a_reduced_file(tmp_path, capsys):
+    import json
+
+    assert main(["reduce", str(write(tmp_path, BEAM)), "--out", str(tmp_path / "red")]) == 0
+    data = {**BEAM, "carbody": {**BEAM["carbody"], "reduction": {
+        "file": str(tmp_path / "red.yaml")}}}
+    out = tmp_path / "ride.json"
+    assert main(["ride", str(write(tmp_path, data, "fe.yaml")), "--json", str(out)]) == 0
+    summary = json.loads(out.read_text())
+    assert summary["carbody_modes"] == "fe" and len(summary["modes"]) == 14
+    rms = np.array(summary["rms_mps2"])
+    assert rms.shape == (4, 3) and np.all((rms > 0.05) & (rms < 2.0))  # m/s^2, FRA class 6
+    assert "Sperling" in capsys.readouterr().out

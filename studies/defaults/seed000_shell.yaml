@@ -23,8 +23,8 @@ carbody:
     doors: {count: 2, width: 1.3, height: 2.0, sides: both, first_x: 1.6}
     frames: {spacing: 1.6, depth: 0.12, width: 0.06, thickness: 0.004, first_x: 1.05}
   reduction:                        # the FE modes coupled to the vehicle (modes: fe below)
-    n_modes: 40                     # torsion, lateral and breathing modes do not couple
-    residual_modes: false           # vertically: 40 holds the vertical ones up to ~45 Hz
+    n_modes: 80                     # up to ~60 Hz: floor-panel modes move the seats, so the
+    residual_modes: false           # RMS needs ~75 modes for 1 % (docs/reduction.md)
     seat_y: 1.0                     # m, air springs 2 m apart, on the floor (z = 0)
     hanger_dx: 1.0                  # m, the device hangs at x -/+ 1 m, y -/+ 0.6 m
     hanger_y: 0.6
