@@ -10,7 +10,8 @@ shape (beta L = 4.730) as synthetic vertical modes (no eigen solve: the viewer's
 depend on where the shapes come from). It prints one row per size and mode count: nodes,
 triangles, time to build and write the HTML, its size, and in headless Chromium (Debian's, in
 software rendering: SwiftShader) the time from navigation to the first frame with the mesh
-drawn (``carbody.firstFrameMs``) and the animation's frame rate; then the same first-frame
+drawn (``carbody.firstFrameMs``, median of 3 fresh pages after a warm-up page) and the
+animation's frame rate; then the same first-frame
 time from the live server (one mode). Target (issue 6): 200k triangles load within a few
 seconds and their HTML stays under about 15 MB.
 """
@@ -61,17 +62,27 @@ def synthetic_mode_set(triangles, n_modes):
                    faces, np.zeros((0, 2), np.int64), (3.0, 3.0), f"{len(faces)} triangles")
 
 
-def measure_page(browser, url, seconds=3.0):
-    """Seconds from navigation to the first frame with the mesh, and frames per second."""
+def first_frame(browser, url):
+    """Seconds from navigation to the first frame with the mesh drawn, and the open page."""
     page = browser.new_page(viewport={"width": 1280, "height": 800})
     page.goto(url)
     page.wait_for_function("window.carbody && carbody.firstFrameMs !== null", timeout=120000)
-    first = page.evaluate("carbody.firstFrameMs") / 1000.0
+    return page.evaluate("carbody.firstFrameMs") / 1000.0, page
+
+
+def measure_page(browser, url, repeats=3, seconds=3.0):
+    """Median first-frame time of ``repeats`` fresh pages, and the frame rate of the last."""
+    times = []
+    for _ in range(repeats):
+        t, page = first_frame(browser, url)
+        times.append(t)
+        if len(times) < repeats:
+            page.close()
     start = page.evaluate("[carbody.frames, performance.now()]")
     time.sleep(seconds)
     end = page.evaluate("[carbody.frames, performance.now()]")
     page.close()
-    return first, (end[0] - start[0]) / ((end[1] - start[1]) / 1000.0)
+    return float(np.median(times)), (end[0] - start[0]) / ((end[1] - start[1]) / 1000.0)
 
 
 def _serve(title, commands, urls):
@@ -87,10 +98,15 @@ def live_first_frame(browser, title, commands):
     server = context.Process(target=_serve, args=(title, commands, urls))
     server.start()
     try:
-        return measure_page(browser, urls.get(timeout=60), seconds=1.0)[0]
+        return measure_page(browser, urls.get(timeout=60), seconds=0.5)[0]
     finally:
         server.terminate()
         server.join()
+
+
+def _packed(scene):
+    title, commands = scene
+    return title, pack_commands(commands)
 
 
 def main():
@@ -104,6 +120,9 @@ def main():
           f"{'file load s':>11} {'fps':>5} {'live load s':>11}")
     with sync_playwright() as p, tempfile.TemporaryDirectory() as tmp:
         browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
+        warm = Path(tmp) / "warm.html"            # the first page of a browser compiles shaders
+        write_html(warm, *_packed(build_scene(synthetic_mode_set(5000, 1), [1])))
+        first_frame(browser, warm.as_uri())[1].close()
         for triangles in args.triangles:
             for n_modes in args.modes:
                 mode_set = synthetic_mode_set(triangles, n_modes)

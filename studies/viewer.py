@@ -168,18 +168,24 @@ def mode_set_from_reduced(body, section, source="reduced body"):
     nodes, shapes = getattr(body, "nodes", None), getattr(body, "node_shapes", None)
     if nodes is None or shapes is None:
         raise _user_error(f"{source}: the reduced-body file has no nodes/node_shapes to draw")
-    nodes = np.asarray(nodes, float)
+    nodes, shapes = np.asarray(nodes, float), np.asarray(shapes, float)
     frequency_hz = np.asarray(body.frequency_hz, float)
     labels = tuple(getattr(body, "labels", None) or ("",) * len(frequency_hz))
     triangles = _connectivity(getattr(body, "triangles", None), 3)
     lines = _connectivity(getattr(body, "lines", None), 2)
+    expected = (len(nodes), 6, len(frequency_hz))
+    if shapes.shape != expected or len(labels) != len(frequency_hz):
+        raise _user_error(f"{source}: node_shapes has shape {shapes.shape}, expected "
+                          f"{expected}, and {len(labels)} labels for {expected[2]} modes")
+    for name, connectivity in (("triangles", triangles), ("lines", lines)):
+        if len(connectivity) and not 0 <= connectivity.min() <= connectivity.max() < len(nodes):
+            raise _user_error(f"{source}: {name} refer to nodes outside 0 .. {len(nodes) - 1}")
     if not len(triangles) and not len(lines):
         if not _collinear(nodes):
             raise _user_error(f"{source}: the reduced-body file has no triangles or lines "
                               "to draw its nodes with (write it with the mesh connectivity)")
         lines = np.column_stack([np.arange(len(nodes) - 1), np.arange(1, len(nodes))])
-    return ModeSet(nodes, np.asarray(shapes, float), frequency_hz, labels, triangles, lines,
-                   tuple(section), source)
+    return ModeSet(nodes, shapes, frequency_hz, labels, triangles, lines, tuple(section), source)
 
 
 def _collinear(nodes):
@@ -321,7 +327,7 @@ def scene_commands(surface, morphs, colours, info):
                                          for m, d in zip(morphs, info["modes"], strict=True)]},
         "morphTargetsRelative": True}}
     material = {"uuid": _uuid("material"), "type": "MeshLambertMaterial", "color": 0xFFFFFF,
-                "vertexColors": True, "side": 2, "shininess": 12}
+                "vertexColors": True, "side": 2}
     body = {"metadata": {"version": 4.5, "type": "Object"}, "geometries": [geometry],
             "materials": [material],
             "object": {"uuid": _uuid("object"), "type": "Mesh", "name": "carbody",
@@ -445,9 +451,12 @@ function tick(now) {
   if (!mesh || !mesh.userData.carbody) return;
   if (mesh !== state.mesh) attach(mesh);
   if (state.playing) state.phase = 2 * Math.PI * (now - state.t0) / (1000 * state.info.period_s);
-  state.mesh.morphTargetInfluences[state.mode] = Math.sin(state.phase);
-  viewer.set_dirty();
-  state.frames++;
+  var influences = state.mesh.morphTargetInfluences, value = Math.sin(state.phase);
+  if (influences[state.mode] !== value) {   // paused: nothing to redraw
+    influences[state.mode] = value;
+    viewer.set_dirty();
+    state.frames++;
+  }
   if (state.firstFrameMs === null && viewer.renderer.info.render.frame > state.frameAtAttach)
     state.firstFrameMs = performance.now();
 }
@@ -650,6 +659,8 @@ def _checked_options(args):
     if port is not None and not 1 <= port <= 65535:
         raise _user_error(f"--port {port}: must be 1 to 65535")
     html = getattr(args, "html", None)
+    if html is not None and port is not None:
+        raise _user_error(f"--port {port}: only for the live server, not with --html")
     if html is not None and not Path(html).parent.resolve().is_dir():
         raise _user_error(f"--html {html}: the folder {Path(html).parent} does not exist")
 

@@ -246,6 +246,17 @@ def test_a_file_with_nothing_to_draw_is_a_user_error(shell_modes):
                               (1.0, 1.0))
 
 
+def test_inconsistent_reduced_arrays_are_a_user_error(shell_modes):
+    body = reduced_body(shell_modes, triangles=shell_modes.triangles)
+    n = len(shell_modes.nodes)
+    with pytest.raises(UserError, match=rf"node_shapes has shape \({n}, 6, 3\), expected"):
+        mode_set_from_reduced(dataclasses.replace(body, node_shapes=body.node_shapes[..., :3]),
+                              (1.0, 1.0))
+    with pytest.raises(UserError, match=f"triangles refer to nodes outside 0 .. {n - 1}"):
+        mode_set_from_reduced(dataclasses.replace(body, triangles=body.triangles + 1),
+                              (1.0, 1.0))
+
+
 def test_the_configured_reduction_file_replaces_the_solve(tmp_path, beam_modes):
     from reduction.export import write_reduced
 
@@ -263,6 +274,11 @@ def test_the_configured_reduction_file_replaces_the_solve(tmp_path, beam_modes):
     drawn = load_mode_set(config)
     assert drawn.labels == ("file mode a", "file mode b")
     assert np.array_equal(drawn.node_shapes, shapes) and "reduced" in drawn.source
+    (tmp_path / "broken.yaml").write_text("schema: something else\n")
+    broken = dataclasses.replace(reduction, file=str(tmp_path / "broken.yaml"))
+    with pytest.raises(UserError, match="carbody.reduction.file: .*schema"):
+        load_mode_set(dataclasses.replace(config, carbody=dataclasses.replace(
+            config.carbody, reduction=broken)))
     missing = dataclasses.replace(reduction, file=str(tmp_path / "absent"))
     config = dataclasses.replace(config, carbody=dataclasses.replace(config.carbody,
                                                                      reduction=missing))
@@ -287,6 +303,7 @@ def test_view_html_writes_one_file_atomically(tmp_path, capsys):
         (["--scale", "-1"], "--scale -1.0: must be a positive length in m"),
         (["--scale", "nan"], "--scale nan"),
         (["--port", "70000"], "--port 70000: must be 1 to 65535"),
+        (["--port", "7000"], "--port 7000: only for the live server, not with --html"),
         (["--html", "/nonexistent/dir/v.html"], "--html /nonexistent/dir/v.html: the folder"),
     ],
 )
