@@ -11,6 +11,8 @@ Usage::
     carbody ride [CONFIG] [--json OUT]    ride comfort of the configured vehicle
     carbody convergence [CONFIG] --json OUT   comfort against the number of modes kept
     carbody view [CONFIG] [--html OUT]    animated mode shapes in the browser
+    carbody run [CONFIG] [--out DIR]      the whole study: report folder (markdown, CSV, PNG)
+    carbody sweep CONFIG --json OUT       speeds x devices x one parameter, cached, resumable
 
 CONFIG is a YAML file (docs/config.md); without it the built-in default carbody is used.
 User errors (bad configuration, unwritable output) print one line ``error: ...`` and exit 2.
@@ -146,6 +148,18 @@ def _convergence(args):
         print("wrote " + ", ".join(str(p) for p in paths))
 
 
+def _run(args):
+    from .run import run_command
+
+    run_command(args)
+
+
+def _sweep(args):
+    from .sweep import sweep_command
+
+    sweep_command(args)
+
+
 def _view(args):
     from .viewer import view_command  # the only module that imports meshcat
 
@@ -227,6 +241,21 @@ def _parser():
     convergence.add_argument("--no-mesh", action="store_true",
                              help="skip the mesh-convergence study of the frequencies")
     convergence.set_defaults(run=_convergence)
+
+    run = commands.add_parser("run", help="the whole study and its report folder")
+    run.add_argument("config", nargs="?",
+                     help="YAML file (default: the built-in shell vehicle of seed 000)")
+    run.add_argument("--out", metavar="DIR", default="carbody-report",
+                     help="report folder (default ./carbody-report)")
+    run.set_defaults(run=_run)
+
+    sweep = commands.add_parser("sweep", help="speeds x devices x one parameter (sweep: key)")
+    sweep.add_argument("config", help="YAML file with a sweep: section")
+    sweep.add_argument("--json", metavar="OUT", required=True, help="the results as JSON")
+    sweep.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run on a Dask cluster (tcp://host:8786); default local processes")
+    sweep.add_argument("--workers", type=int, help="local processes (default sweep.workers)")
+    sweep.set_defaults(run=_sweep)
 
     view = commands.add_parser("view", help="animated mode shapes in the browser (meshcat)")
     view.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")

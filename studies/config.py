@@ -41,6 +41,7 @@ from .schema import (
     _positive,
 )
 from .shell_config import SHELL_SPECS, MeshConfig, ShellConfig
+from .sweep_config import SWEEP_SPECS, SweepConfig
 from .vehicle_config import (
     VEHICLE_SPECS,
     ResponseConfig,
@@ -143,6 +144,7 @@ class Config:
     vehicle: VehicleConfig = VehicleConfig()
     track: TrackConfig = TrackConfig()
     response: ResponseConfig = ResponseConfig()
+    sweep: SweepConfig = SweepConfig()
     source: str = "<built-in default>"
 
 
@@ -187,10 +189,12 @@ _SPECS: dict[type, tuple[_Field, ...]] = {
         _Field("vehicle", VehicleConfig),
         _Field("track", TrackConfig),
         _Field("response", ResponseConfig),
+        _Field("sweep", SweepConfig),
     ),
     **VEHICLE_SPECS,
     **SHELL_SPECS,
     **REDUCTION_SPECS,
+    **SWEEP_SPECS,
 }
 
 

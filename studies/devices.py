@@ -1,0 +1,212 @@
+"""Ride comfort of the underframe-device and suspension variants on any configured carbody.
+
+The variants of the seed papers, on the vehicle of a configuration (whatever its carbody: the
+closed-form beam or the reduced FE body of ``vehicle.carbody.modes: fe``):
+
+- ``PT``: the passive traditional device, seed 000's k = 1.5e6 N/m, c = 1e5 N s/m;
+- ``PIB``: the configured device (the passive inerter-based device of seed 000);
+- ``SAT``, ``SAIB``: PT and PIB with seed 000's LQR force across the device, the paper's
+  weights of the nearest of its speeds (Tables 2 and 4), in the LQR form with the cross term
+  and a force weight of 1e-9 1/N^2 (the LQG's: 1 m/s^2 is worth about 30 kN); the weights were
+  tuned for the paper's two-mode body, so on another carbody they are a starting point, not an
+  optimum (where they give no stabilising design the speed is reported as failed);
+- ``LQG``: seed 001's active secondary suspension (LQG, the weights and noise of
+  studies.papers.khadanga) on the passive PIB vehicle, designed on the configured track;
+- ``configured``: the vehicle exactly as configured.
+
+Outputs at the body centre and over each bogie; a design that cannot be solved is reported
+(``errors``) with null values, not raised.
+"""
+
+import numpy as np
+
+from coupling.control import ControlError, lqg, output_weights
+from coupling.parameters import Device
+from coupling.pseudo_excitation import transmissibility
+from coupling.state_space import (
+    acceleration,
+    controller_gain,
+    pitch_acceleration,
+    secondary_deflection,
+    vehicle_state_space,
+    with_controller_states,
+    with_state_feedback,
+)
+from coupling.track import track_spectrum
+from coupling.track_model import augment_with_track, track_model
+from coupling.vehicle import vehicle_matrices
+
+from .config import ConfigError
+from .papers import (
+    KHADANGA_FORCE_WEIGHT,
+    KHADANGA_Q0,
+    KHADANGA_SENSOR_NOISE,
+    PT_DEVICE,
+    WANG2022,
+    lqr_device_gain,
+)
+from .ride import frequency_grid, ride_study
+from .vehicle_model import build_vehicle
+
+__all__ = ["DEVICES", "device_ride", "device_systems"]
+
+DEVICES = ("PT", "PIB", "SAT", "SAIB", "LQG")
+FORCE_WEIGHT = KHADANGA_FORCE_WEIGHT  # 1/N^2 on the LQR device force, as the LQG
+VARIANTS = (*DEVICES, "configured")
+
+
+def _points(config, vehicle):
+    length = config.carbody.length
+    return [("centre", 0.5 * length)] + [(f"over bogie {j + 1}", b.x)
+                                         for j, b in enumerate(vehicle.bogies)]
+
+
+def _paper_weights(name, kmh):
+    speeds = np.array(WANG2022["speeds_kmh"])
+    return WANG2022["weights"][name][int(np.argmin(np.abs(speeds - kmh)))]
+
+
+def device_systems(config, name, reduced=None, speeds_kmh=None):
+    """The closed or open loop of a variant at each speed.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+    name : str
+        One of ``PT, PIB, SAT, SAIB, LQG, configured``.
+    reduced : reduction.export.ReducedBody, optional
+        The FE carbody (``vehicle.carbody.modes: fe``); solved once by the caller.
+    speeds_kmh : sequence of float, optional
+        Default ``track.speeds_kmh``.
+
+    Returns
+    -------
+    vehicle : coupling.parameters.Vehicle
+    systems : list of (StateSpace or None, str or None)
+        Per speed: the system (outputs: accelerations at the centre and over each bogie) and
+        the error of a design that failed.
+    """
+    if name not in VARIANTS:
+        raise ConfigError(f"device: must be one of {', '.join(VARIANTS)}, got {name!r}")
+    speeds = list(speeds_kmh or config.track.speeds_kmh)
+    configured = list(build_vehicle(config, reduced=reduced).devices)
+    if name in ("PT", "PIB", "SAT", "SAIB") and not configured:
+        raise ConfigError(f"device {name}: the vehicle has no underframe device "
+                          "(vehicle.devices) to vary")
+    devices = configured
+    if name in ("PT", "SAT"):
+        devices = [Device(x=configured[0].x, mass=configured[0].mass, name="PT", **PT_DEVICE)]
+    elif name in ("PIB", "SAIB", "LQG"):
+        devices = configured[:1]
+    vehicle = build_vehicle(config, devices=devices, reduced=reduced)
+    matrices = vehicle_matrices(vehicle)
+    outputs = [acceleration(x) for _, x in _points(config, vehicle)]
+    if name in ("PT", "PIB", "configured"):
+        system = vehicle_state_space(matrices, outputs)
+        return vehicle, [(system, None)] * len(speeds)
+    systems = []
+    if name in ("SAT", "SAIB"):
+        open_loop = vehicle_state_space(matrices, outputs, matrices.actuator_matrix("device", [0]))
+        for kmh in speeds:
+            try:
+                gain = lqr_device_gain(matrices, _paper_weights(name, kmh), "correct",
+                                       FORCE_WEIGHT)
+            except ControlError as e:
+                systems.append((None, str(e)))
+                continue
+            systems.append((with_state_feedback(open_loop, gain), None))
+        return vehicle, systems
+    # LQG: seed 001's active secondary suspension
+    length = config.carbody.length
+    bogie_x = [b.x for b in vehicle.bogies]
+    performance = [acceleration(length / 2), pitch_acceleration(), secondary_deflection(0),
+                   secondary_deflection(1)]
+    measured = [acceleration(bogie_x[0]), acceleration(bogie_x[1]), secondary_deflection(0),
+                secondary_deflection(1)]
+    p = len(performance)
+    plant = vehicle_state_space(matrices, performance + measured + outputs,
+                                matrices.actuator_matrix("secondary"))
+    spectrum = track_spectrum(config.track.spectrum)
+    for kmh in speeds:
+        try:
+            track = track_model(spectrum, kmh / 3.6, vehicle.wheelset_x, 2)
+            A, G, B, C, D = augment_with_track(plant, track)
+            Q, R, N = output_weights(C[:p], D[:p], KHADANGA_Q0, "correct",
+                                     input_weight=KHADANGA_FORCE_WEIGHT)
+            controller = lqg(A, B, G, C[p: 2 * p], D[p: 2 * p], Q, R, N, np.eye(1),
+                             np.diag(KHADANGA_SENSOR_NOISE))
+        except (ControlError, ValueError) as e:
+            systems.append((None, str(e)))
+            continue
+        augmented = with_controller_states(plant, range(p, 2 * p), controller.A_c,
+                                           controller.B_c)
+        closed = with_state_feedback(augmented, controller_gain(plant, controller.C_c))
+        rows = list(range(2 * p, 2 * p + len(outputs)))
+        systems.append((_select_outputs(closed, rows), None))
+    return vehicle, systems
+
+
+def _select_outputs(system, rows):
+    """The system with only the output rows ``rows``."""
+    import dataclasses
+
+    return dataclasses.replace(
+        system, C=system.C[rows], D_track=system.D_track[rows], D_rate=system.D_rate[rows],
+        D_control=system.D_control[rows], outputs=tuple(system.outputs[i] for i in rows))
+
+
+def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False):
+    """Comfort of one variant: RMS, Sperling and EN 12299 comfort per speed and point.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+    name : str
+        ``PT, PIB, SAT, SAIB, LQG`` or ``configured``.
+    reduced : reduction.export.ReducedBody, optional
+    speeds_kmh : sequence of float, optional
+    spectra : bool
+        Also return the centre-acceleration PSD per speed and the transmissibility.
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``device``, ``speeds_kmh``, ``points``, ``rms_mps2`` and ``sperling`` and
+        ``comfort_nmv`` (speed x point, null where the design failed), ``errors`` (per speed);
+        with ``spectra``: ``frequency_hz``, ``psd_centre`` ((m/s^2)^2/Hz, speed x line) and
+        ``transmissibility_centre`` (centre displacement per track amplitude, at the first
+        speed).
+    """
+    speeds = list(speeds_kmh or config.track.speeds_kmh)
+    vehicle, systems = device_systems(config, name, reduced, speeds)
+    r = config.response
+    spectrum = track_spectrum(config.track.spectrum)
+    points = _points(config, vehicle)
+    result = {"device": name, "speeds_kmh": [float(v) for v in speeds],
+              "points": [{"name": n, "x": float(x)} for n, x in points],
+              "rms_mps2": [], "sperling": [], "comfort_nmv": [], "errors": []}
+    if spectra:
+        omega, _ = frequency_grid(r.band_hz, r.lines)
+        result.update(frequency_hz=(omega / (2 * np.pi)).tolist(), psd_centre=[])
+    for kmh, (system, error) in zip(speeds, systems, strict=True):
+        result["errors"].append(error)
+        if system is None:
+            for key in ("rms_mps2", "sperling", "comfort_nmv"):
+                result[key].append(None)
+            if spectra:
+                result["psd_centre"].append(None)
+            continue
+        ride = ride_study(system, vehicle.wheelset_x, spectrum, [kmh], r.band_hz, r.lines,
+                          r.convention)
+        result["rms_mps2"].append(ride.rms[0].tolist())
+        result["sperling"].append(ride.sperling[0].tolist())
+        result["comfort_nmv"].append(ride.comfort[0].tolist())
+        if spectra:  # per Hz: 2 pi times the per-rad/s density
+            result["psd_centre"].append((2 * np.pi * ride.psd[0, :, 0]).tolist())
+    if spectra:
+        first = next((s for s, _ in systems if s is not None), None)
+        if first is not None:  # |centre displacement| = |centre acceleration| / omega^2
+            x, v = vehicle.wheelset_x, speeds[0] / 3.6
+            result["transmissibility_centre"] = (
+                transmissibility(first, omega, (x - x[0]) / v, 0) / omega**2).tolist()
+    return result
