@@ -197,7 +197,7 @@ def test_packed_commands_decode_to_the_same_scene(beam_modes):
 
 
 def test_static_page_is_self_contained(beam_modes):
-    from studies.viewer import _viewer_js_path
+    from studies.viewer_page import _viewer_js_path
 
     _, commands = build_scene(beam_modes)
     page = page_html("t", pack_commands(commands))
