@@ -104,7 +104,7 @@ def _mode_contributions(config, vehicle):
     return np.array(rows).T
 
 
-def convergence_study(config, tolerance=0.01, mesh=True):
+def convergence_study(config, tolerance=0.01, mesh=True, analysis=None):
     """Comfort against the number of elastic modes kept, with and without residual modes.
 
     Parameters
@@ -114,6 +114,8 @@ def convergence_study(config, tolerance=0.01, mesh=True):
         Relative band of "converged" (0.01 = 1 %).
     mesh : bool
         Also run the mesh-convergence study of the frequencies.
+    analysis : studies.modes.ModalAnalysis, optional
+        A solve of this config with at least ``carbody.reduction.n_modes`` modes.
 
     Returns
     -------
@@ -130,7 +132,8 @@ def convergence_study(config, tolerance=0.01, mesh=True):
     n_max = r.n_modes
     solve_config = dataclasses.replace(config, analysis=dataclasses.replace(
         config.analysis, n_modes=max(config.analysis.n_modes, n_max, 1)))
-    analysis = modal_analysis(solve_config)
+    if analysis is None or len(analysis.modes.omega) < min(n_max, 1):
+        analysis = modal_analysis(solve_config)
     modes = analysis.modes
     n_max = min(n_max, len(modes.omega))
     points = attachment_points(config)

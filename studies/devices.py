@@ -141,7 +141,8 @@ def device_systems(config, name, reduced=None, speeds_kmh=None):
         augmented = with_controller_states(plant, range(p, 2 * p), controller.A_c,
                                            controller.B_c)
         closed = with_state_feedback(augmented, controller_gain(plant, controller.C_c))
-        rows = list(range(2 * p, 2 * p + len(outputs)))
+        n_y = 2 * p + len(outputs)  # then the two actuator forces
+        rows = [*range(2 * p, n_y), n_y, n_y + 1]
         systems.append((_select_outputs(closed, rows), None))
     return vehicle, systems
 
@@ -155,7 +156,8 @@ def _select_outputs(system, rows):
         D_control=system.D_control[rows], outputs=tuple(system.outputs[i] for i in rows))
 
 
-def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False):
+def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False,
+                transmissibility_kmh=None):
     """Comfort of one variant: RMS, Sperling and EN 12299 comfort per speed and point.
 
     Parameters
@@ -167,15 +169,18 @@ def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False):
     speeds_kmh : sequence of float, optional
     spectra : bool
         Also return the centre-acceleration PSD per speed and the transmissibility.
+    transmissibility_kmh : float, optional
+        Speed of the transmissibility (its delays), one of the speeds; default the last.
 
     Returns
     -------
     dict
         JSON-ready: ``device``, ``speeds_kmh``, ``points``, ``rms_mps2`` and ``sperling`` and
-        ``comfort_nmv`` (speed x point, null where the design failed), ``errors`` (per speed);
-        with ``spectra``: ``frequency_hz``, ``psd_centre`` ((m/s^2)^2/Hz, speed x line) and
-        ``transmissibility_centre`` (centre displacement per track amplitude, at the first
-        speed).
+        ``comfort_nmv`` (speed x point, null where the design failed), ``force_rms_n`` (per
+        speed, one per actuator; empty for passive devices), ``errors`` (per speed); with
+        ``spectra``: ``frequency_hz``, ``psd_centre`` ((m/s^2)^2/Hz, speed x line) and
+        ``transmissibility_centre`` (centre displacement per track amplitude) at
+        ``transmissibility_kmh``.
     """
     speeds = list(speeds_kmh or config.track.speeds_kmh)
     vehicle, systems = device_systems(config, name, reduced, speeds)
@@ -184,29 +189,33 @@ def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False):
     points = _points(config, vehicle)
     result = {"device": name, "speeds_kmh": [float(v) for v in speeds],
               "points": [{"name": n, "x": float(x)} for n, x in points],
-              "rms_mps2": [], "sperling": [], "comfort_nmv": [], "errors": []}
+              "rms_mps2": [], "sperling": [], "comfort_nmv": [], "force_rms_n": [],
+              "errors": []}
     if spectra:
         omega, _ = frequency_grid(r.band_hz, r.lines)
         result.update(frequency_hz=(omega / (2 * np.pi)).tolist(), psd_centre=[])
     for kmh, (system, error) in zip(speeds, systems, strict=True):
         result["errors"].append(error)
         if system is None:
-            for key in ("rms_mps2", "sperling", "comfort_nmv"):
+            for key in ("rms_mps2", "sperling", "comfort_nmv", "force_rms_n"):
                 result[key].append(None)
             if spectra:
                 result["psd_centre"].append(None)
             continue
         ride = ride_study(system, vehicle.wheelset_x, spectrum, [kmh], r.band_hz, r.lines,
                           r.convention)
-        result["rms_mps2"].append(ride.rms[0].tolist())
+        result["rms_mps2"].append(ride.rms[0, :len(points)].tolist())
+        result["force_rms_n"].append(ride.rms[0, len(points):].tolist())
         result["sperling"].append(ride.sperling[0].tolist())
         result["comfort_nmv"].append(ride.comfort[0].tolist())
         if spectra:  # per Hz: 2 pi times the per-rad/s density
             result["psd_centre"].append((2 * np.pi * ride.psd[0, :, 0]).tolist())
     if spectra:
-        first = next((s for s, _ in systems if s is not None), None)
-        if first is not None:  # |centre displacement| = |centre acceleration| / omega^2
-            x, v = vehicle.wheelset_x, speeds[0] / 3.6
+        kmh = speeds[-1] if transmissibility_kmh is None else transmissibility_kmh
+        system = systems[int(np.argmin(np.abs(np.asarray(speeds) - kmh)))][0]
+        result["transmissibility_kmh"] = float(kmh)
+        if system is not None:  # |centre displacement| = |centre acceleration| / omega^2
+            x, v = vehicle.wheelset_x, kmh / 3.6
             result["transmissibility_centre"] = (
-                transmissibility(first, omega, (x - x[0]) / v, 0) / omega**2).tolist()
+                transmissibility(system, omega, (x - x[0]) / v, 0) / omega**2).tolist()
     return result

@@ -1,0 +1,247 @@
+"""The report folder of ``carbody run``: report.md, CSV tables, PNG figures, viewer, config.
+
+Every file is written atomically. The Markdown holds the tables and short conclusions drawn
+from the numbers (which device rides best at each speed, by how much, how many modes are
+enough, how far the mesh is from convergence); the CSV files hold the same numbers for
+spreadsheets, one row per value.
+"""
+
+import csv
+import io
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from reduction.export import write_reduced
+
+from .convergence import format_convergence
+from .io import write_json_atomic, write_text_atomic
+from .plots import (
+    comfort_figure,
+    convergence_figure,
+    frequency_convergence_figure,
+    psd_figure,
+    transmissibility_figure,
+)
+
+__all__ = ["write_report", "summary_lines", "comfort_rows"]
+
+
+def _csv(rows, header):
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows(rows)
+    return buffer.getvalue()
+
+
+def comfort_rows(devices):
+    """One row per device, speed and point: RMS (m/s^2), Sperling, EN 12299 comfort."""
+    rows = []
+    for name, r in devices.items():
+        for k, kmh in enumerate(r["speeds_kmh"]):
+            for j, point in enumerate(r["points"]):
+                values = [None if r[key][k] is None else r[key][k][j]
+                          for key in ("rms_mps2", "sperling", "comfort_nmv")]
+                rows.append([name, kmh, point["name"], point["x"], *values])
+    return rows
+
+
+def _cell(value, digits):
+    return "n/a" if value is None else f"{value:.{digits}f}"
+
+
+def _device_table(devices, key, point, digits):
+    speeds = next(iter(devices.values()))["speeds_kmh"]
+    lines = ["| device | " + " | ".join(f"{v:g} km/h" for v in speeds) + " |",
+             "|:---|" + "---:|" * len(speeds)]
+    for name, r in devices.items():
+        cells = [_cell(None if v is None else v[point], digits) for v in r[key]]
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _force_table(devices):
+    speeds = next(iter(devices.values()))["speeds_kmh"]
+    lines = ["| device | " + " | ".join(f"{v:g} km/h" for v in speeds) + " |",
+             "|:---|" + "---:|" * len(speeds)]
+    for name, r in devices.items():
+        if not any(r["force_rms_n"]):
+            continue
+        cells = ["n/a" if not f else f"{max(f):.3g}" for f in r["force_rms_n"]]
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _best(devices, key, k):
+    """(device, value) with the lowest centre value of ``key`` at speed index k."""
+    values = {n: r[key][k][0] for n, r in devices.items() if r[key][k] is not None}
+    name = min(values, key=values.get)
+    return name, values[name]
+
+
+def _conclusions(results):
+    devices, conv = results["devices"], results["convergence"]
+    speeds = next(iter(devices.values()))["speeds_kmh"]
+    lines = []
+    for k, kmh in enumerate(speeds):
+        name, value = _best(devices, "sperling", k)
+        lines.append(f"- {kmh:g} km/h: lowest Sperling index at the centre with **{name}** "
+                     f"({value:.3f})")
+    for a, b in (("PIB", "PT"), ("SAIB", "PIB"), ("LQG", "PIB")):
+        if a in devices and b in devices:
+            change = [100 * (ra[0] / rb[0] - 1) for ra, rb in
+                      zip(devices[a]["rms_mps2"], devices[b]["rms_mps2"], strict=True)
+                      if ra is not None and rb is not None]
+            if change:
+                lines.append(f"- {a} against {b}: centre RMS {min(change):+.1f} .. "
+                             f"{max(change):+.1f} % over the speeds")
+    failed = {n: sum(e is not None for e in r["errors"]) for n, r in devices.items()}
+    for name, count in failed.items():
+        if count:
+            lines.append(f"- {name}: no stabilising design at {count} of {len(speeds)} speeds "
+                         "with the paper's weights (see errors in results.json)")
+    lines.append(f"- Modes: **{conv['converged_n_modes']}** elastic modes keep every RMS and "
+                 f"Sperling value within {100 * conv['tolerance']:g} % of "
+                 f"{conv['n_modes'][-1]} modes ({conv['converged_n_modes_residual']} with "
+                 "residual-flexibility modes)")
+    mesh = conv.get("mesh")
+    if mesh:
+        change = max(mesh["change_finest_percent"])
+        lines.append(f"- Mesh: the last refinement changes the tracked frequencies by up to "
+                     f"{change:.2g} % (observed orders: "
+                     + ", ".join("-" if p is None else f"{p:.1f}" for p in mesh["observed_order"])
+                     + ")")
+    return lines
+
+
+def _markdown(results, files):
+    modes, config = results["modes"], results["config"]
+    model = modes["model"]
+    seconds = results["seconds"]
+    lines = [f"# carbody report: {Path(str(config.source)).name}", "",
+             f"{model['type']} carbody, {model['elements']} elements, {model['dof']} DOF, "
+             f"mass {model['mass']:.0f} kg, length {model['length']:g} m; track "
+             f"{config.track.spectrum}, {config.response.convention} convention, band "
+             f"{config.response.band_hz[0]:g}-{config.response.band_hz[1]:g} Hz. "
+             f"Run time {seconds['total']:.0f} s.", "", "## Conclusions", "",
+             *_conclusions(results), "", "## Free-free modes", "",
+             "| mode | f (Hz) | label |", "|---:|---:|:---|"]
+    for m in modes["modes"][:20]:
+        lines.append(f"| {m['mode']} | {m['frequency_hz']:.3f} | {m['label']} |")
+    lines += ["", f"({len(modes['modes'])} elastic modes solved, all in `modes.csv`; "
+              f"solver {modes['solver']}.)", ""]
+    comparison = results.get("comparison")
+    if comparison:
+        lines += ["### Against the equivalent Timoshenko beam", "",
+                  "| mode | shell Hz | beam Hz | ratio | verdict |", "|:---|---:|---:|---:|:---|"]
+        for r in comparison["rows"]:
+            verdict = "agrees" if r["agrees"] else f"differs: {r['why']}"
+            lines.append(f"| {r['order']}. {r['kind']} | {r['shell_hz']:.3f} | "
+                         f"{r['beam_hz']:.3f} | {r['ratio']:.3f} | {verdict} |")
+        lines.append("")
+    body = results["reduced"]
+    lines += ["## Reduction", "",
+              f"{body.n_modes} modes kept ({config.carbody.reduction.sides} seats), "
+              f"{len(body.point_names)} attachment points; exchange file `body.npz` + "
+              "`body.yaml` (docs/formats.md).", "", "## Ride comfort", "",
+              "Centre RMS vertical acceleration (m/s^2):", "",
+              *_device_table(results["devices"], "rms_mps2", 0, 4), "",
+              "Centre Sperling index Wz:", "",
+              *_device_table(results["devices"], "sperling", 0, 3), "",
+              "RMS actuator force (N; LQG: the larger of its two):", "",
+              *_force_table(results["devices"]), "",
+              "Every point (centre, over each bogie) and the EN 12299 comfort index: "
+              "`comfort.csv`. SAT and SAIB: seed 000's LQR weights (designed for its two-mode "
+              "body) with a force weight of 1e-9 1/N^2, linear (unclipped) force; LQG: seed "
+              "001's active secondary suspension.", "",
+              "![RMS and Sperling against speed](comfort.png)", "",
+              "![PSD of the centre acceleration](psd.png)", "",
+              "![transmissibility](transmissibility.png)", "",
+              format_convergence(results["convergence"]).replace("# Mode-count", "## Mode-count"),
+              "![mode-count convergence](convergence.png)", ""]
+    if results["convergence"].get("mesh"):
+        lines += ["![frequency convergence](frequency_convergence.png)", ""]
+    lines += ["## Files", "", *(f"- `{Path(f).name}`" for f in files), "",
+              "Mode shapes: open `modes.html` in a browser (no network needed).", ""]
+    return "\n".join(lines)
+
+
+def write_report(results, out, config_dict):
+    """Write every file of the report folder; return their paths (report.md last)."""
+    from .viewer import build_scene, mode_set_from_analysis, pack_commands, write_html
+
+    out = Path(out)
+    files = []
+
+    def text(name, content):
+        write_text_atomic(out / name, content)
+        files.append(out / name)
+
+    text("config.yaml", yaml.safe_dump(config_dict, sort_keys=False))
+    text("modes.csv", _csv([[m["mode"], m["frequency_hz"], m["label"], m["modal_mass"]]
+                            for m in results["modes"]["modes"]],
+                           ["mode", "frequency_hz", "label", "modal_mass"]))
+    text("comfort.csv", _csv(comfort_rows(results["devices"]),
+                             ["device", "speed_kmh", "point", "x_m", "rms_mps2", "sperling",
+                              "comfort_nmv"]))
+    conv = results["convergence"]
+    rows = [[n, v, *(conv[key][i][k] for key in ("rms_centre_mps2", "sperling_centre",
+                                                  "rms_centre_mps2_residual",
+                                                  "sperling_centre_residual"))]
+            for i, n in enumerate(conv["n_modes"]) for k, v in enumerate(conv["speeds_kmh"])]
+    text("convergence.csv", _csv(rows, ["n_modes", "speed_kmh", "rms_centre_mps2",
+                                        "sperling_centre", "rms_centre_mps2_residual",
+                                        "sperling_centre_residual"]))
+    npz, manifest = write_reduced(out / "body", results["reduced"])
+    files += [npz, manifest]
+    devices = results["devices"]
+    speeds = next(iter(devices.values()))["speeds_kmh"]
+    figures = [("comfort.png", lambda p: comfort_figure(devices, p)),
+               ("psd.png", lambda p: psd_figure(devices, [speeds[0], speeds[-1]], p)),
+               ("transmissibility.png", lambda p: transmissibility_figure(devices, p)),
+               ("convergence.png", lambda p: convergence_figure(conv, p))]
+    if conv.get("mesh"):
+        figures.append(("frequency_convergence.png",
+                        lambda p: frequency_convergence_figure(conv["mesh"], p)))
+    for name, draw in figures:
+        draw(out / name)
+        files.append(out / name)
+    mode_set = mode_set_from_analysis(results["analysis"])
+    n_view = min(8, len(mode_set.frequency_hz))
+    title, commands = build_scene(mode_set, list(range(1, n_view + 1)))
+    write_html(out / "modes.html", title, pack_commands(commands))
+    files.append(out / "modes.html")
+    summary = {k: results[k] for k in ("modes", "comparison", "devices", "convergence")}
+    summary["seconds"] = results["seconds"]
+    write_json_atomic(out / "results.json", _plain(summary))
+    files.append(out / "results.json")
+    text("report.md", _markdown(results, files + [out / "report.md"]))
+    return files
+
+
+def _plain(value):
+    """JSON-ready copy: numpy scalars and arrays to Python."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def summary_lines(results):
+    """The few lines printed at the end of ``carbody run``."""
+    devices = results["devices"]
+    speeds = next(iter(devices.values()))["speeds_kmh"]
+    report = results["out"] / "report.md"
+    lines = [f"carbody run: {results['modes']['model']['dof']} DOF, "
+             f"{len(results['modes']['modes'])} modes, {len(devices)} devices x "
+             f"{len(speeds)} speeds in {results['seconds']['total']:.0f} s"]
+    lines += [line.lstrip("- ").replace("**", "") for line in _conclusions(results)]
+    lines.append(f"report: {report}")
+    return lines

@@ -1,0 +1,124 @@
+"""The main job, ``carbody run [CONFIG] [--out DIR]``: every study on one vehicle, one report.
+
+FE model -> free-free modes (table, labels, the equivalent beam beside a shell body) ->
+reduction to the attachment points (exchange file) -> the coupled vehicle with each device
+variant of studies.devices (PT, PIB, SAT, SAIB, LQG) over the configured speeds -> comfort
+tables -> mode-count and mesh convergence -> the report folder (studies.report): report.md,
+CSV files, PNG figures, the HTML mode viewer and the config used. Without CONFIG the
+built-in shell vehicle of seed 000 (studies/defaults/seed000_shell.yaml) runs.
+"""
+
+import dataclasses
+import logging
+import time
+from pathlib import Path
+
+from .config import builtin_config, config_to_dict, load_config
+from .convergence import convergence_study
+from .devices import DEVICES, device_ride
+from .modes import modal_analysis, modes_summary
+from .reduce import reduce_config
+
+__all__ = ["DEFAULT_RUN_CONFIG", "run_study", "run_command"]
+
+DEFAULT_RUN_CONFIG = "seed000_shell"
+log = logging.getLogger(__name__)
+
+
+class _Steps:
+    """A progress bar over the named steps of the run (tqdm), with the time of each."""
+
+    def __init__(self, names):
+        self.names, self.seconds = list(names), {}
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            self.bar = None
+        else:
+            self.bar = tqdm(total=len(self.names), desc="carbody run", unit="step",
+                            disable=None)
+
+    def __call__(self, name):
+        self.current, self.start = name, time.perf_counter()
+        if self.bar is not None:
+            self.bar.set_postfix_str(name)
+        return self
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.seconds[self.current] = time.perf_counter() - self.start
+        if self.bar is not None:
+            self.bar.update(1)
+            if len(self.seconds) == len(self.names):
+                self.bar.close()
+        return False
+
+
+def run_study(config, out_dir, devices=DEVICES, mesh=True):
+    """Run every study of a configuration and write the report folder.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+        ``vehicle.carbody.modes`` is taken as ``fe``: the run couples the FE body.
+    out_dir : str or Path
+        Created if missing; files in it are replaced atomically.
+    devices : sequence of str
+        Variants of studies.devices.
+    mesh : bool
+        Include the mesh-convergence study (three solves).
+
+    Returns
+    -------
+    dict
+        The results (``modes``, ``comparison``, ``devices``, ``convergence``, ``seconds``) and
+        ``files`` (the paths written).
+    """
+    from .report import write_report
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    config = dataclasses.replace(config, vehicle=dataclasses.replace(
+        config.vehicle, carbody=dataclasses.replace(config.vehicle.carbody, modes="fe")))
+    n_solve = max(config.analysis.n_modes, config.carbody.reduction.n_modes, 1)
+    solve_config = dataclasses.replace(config, analysis=dataclasses.replace(
+        config.analysis, n_modes=n_solve))
+    steps = _Steps(["FE modes", "equivalent beam", "reduction", *devices, "convergence",
+                    "report"])
+    start = time.perf_counter()
+    results = {"config": config, "out": out}
+    with steps("FE modes"):
+        analysis = modal_analysis(solve_config)
+        results["analysis"] = analysis
+        results["modes"] = modes_summary(analysis)
+    with steps("equivalent beam"):
+        results["comparison"] = None
+        if config.carbody.model == "shell":
+            from .equivalent_beam import equivalent_beam_comparison
+
+            results["comparison"] = equivalent_beam_comparison(config, analysis)
+    with steps("reduction"):
+        body, _ = reduce_config(config, analysis=analysis)
+        results["reduced"] = body
+    results["devices"] = {}
+    for name in devices:
+        with steps(name):
+            results["devices"][name] = device_ride(config, name, reduced=body, spectra=True)
+    with steps("convergence"):
+        results["convergence"] = convergence_study(config, mesh=mesh, analysis=analysis)
+    with steps("report"):
+        results["seconds"] = dict(steps.seconds, total=time.perf_counter() - start)
+        results["files"] = write_report(results, out, config_to_dict(config))
+    results["seconds"]["total"] = time.perf_counter() - start
+    return results
+
+
+def run_command(args):
+    """``carbody run``: the report folder and a short summary on stdout."""
+    from .report import summary_lines
+
+    config = load_config(args.config) if args.config else builtin_config(DEFAULT_RUN_CONFIG)
+    results = run_study(config, args.out)
+    print("\n".join(summary_lines(results)))

@@ -1,0 +1,94 @@
+"""``carbody run``: the report folder on a small beam vehicle and on the built-in default.
+
+The numbers inside come from studies tested elsewhere against their references (devices:
+tests/test_devices.py; convergence: tests/test_convergence.py); here the report must hold
+them unchanged, every file must be complete, and the default run must work end to end.
+"""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from studies.cli import main
+from studies.config import builtin_config, parse_config
+from studies.devices import device_ride
+from studies.run import run_study
+
+EXPECTED = {"report.md", "config.yaml", "modes.csv", "comfort.csv", "convergence.csv",
+            "body.npz", "body.yaml", "comfort.png", "psd.png", "transmissibility.png",
+            "convergence.png", "frequency_convergence.png", "modes.html", "results.json"}
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def small_vehicle():
+    """Seed 000's vehicle on a 40-element beam carbody (seconds, not minutes)."""
+    data = {"carbody": {"beam": {"elements": 40, "mass_per_length": 29000.0 / 24.5},
+                        "reduction": {"n_modes": 10}},
+            "track": {"spectrum": "german_low", "speeds_kmh": [200, 350]},
+            "response": {"lines": 500}}
+    seed000 = builtin_config("wang2022")
+    data["vehicle"] = {
+        "carbody": {"damping_ratio": 0.015},
+        "bogies": {"mass": 2200.0, "pitch_inertia": 1200.0, "primary_stiffness": 2.0e6,
+                   "primary_damping": 2.0e4, "secondary_stiffness": 2.6e5,
+                   "secondary_damping": 2.0e4},
+        "devices": [{"name": "PIB", "x": d.x, "mass": d.mass, "stiffness": d.stiffness,
+                     "damping": d.damping, "inertance": d.inertance}
+                    for d in seed000.vehicle.devices]}
+    return parse_config(data)
+
+
+@pytest.fixture(scope="module")
+def small_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    return run_study(small_vehicle(), out), out
+
+
+def test_every_report_file_is_written_and_complete(small_run):
+    results, out = small_run
+    assert {p.name for p in out.iterdir()} == EXPECTED
+    for name in EXPECTED:
+        if name.endswith(".png"):
+            assert (out / name).read_bytes()[:8] == PNG, name
+    assert not list(out.glob(".*.tmp"))
+    html = (out / "modes.html").read_text()
+    assert "MeshCat" in html and "http://" not in html.split("<script>")[0]
+
+
+def test_comfort_csv_holds_the_device_results_unchanged(small_run):
+    results, out = small_run
+    config = results["config"]
+    rows = list(csv.DictReader((out / "comfort.csv").open()))
+    assert len(rows) == 5 * 2 * 3  # devices x speeds x points
+    direct = device_ride(config, "PIB", reduced=results["reduced"])
+    pib = [r for r in rows if r["device"] == "PIB" and r["point"] == "centre"]
+    np.testing.assert_allclose([float(r["rms_mps2"]) for r in pib],
+                               [v[0] for v in direct["rms_mps2"]], rtol=1e-12)
+
+
+def test_report_states_the_answers(small_run):
+    results, out = small_run
+    text = (out / "report.md").read_text()
+    for heading in ("## Conclusions", "## Free-free modes", "## Reduction", "## Ride comfort",
+                    "## Mode-count convergence", "## Mesh convergence"):
+        assert heading in text, heading
+    conv = results["convergence"]
+    assert f"**{conv['converged_n_modes']}** elastic modes" in text
+    data = json.loads((out / "results.json").read_text())
+    assert data["devices"]["LQG"]["rms_mps2"] == results["devices"]["LQG"]["rms_mps2"]
+    # the active suspension must lower the centre acceleration of the passive PIB vehicle
+    lqg = np.array([v[0] for v in data["devices"]["LQG"]["rms_mps2"]])
+    pib = np.array([v[0] for v in data["devices"]["PIB"]["rms_mps2"]])
+    assert np.all(lqg < pib)
+
+
+def test_default_run_from_the_command_line(tmp_path, monkeypatch, capsys):
+    # the README's first command: the built-in shell vehicle of seed 000 (about 1-2 minutes)
+    monkeypatch.chdir(tmp_path)
+    assert main(["run"]) == 0
+    out = tmp_path / "carbody-report"
+    assert {p.name for p in out.iterdir()} == EXPECTED
+    printed = capsys.readouterr().out
+    assert "report: " in printed and "41220 DOF" in printed
