@@ -1,0 +1,117 @@
+"""One table of the project's timing targets: each case in its own process, wall time and peak RSS.
+
+Usage::
+
+    python benchmarks/all.py            # the quick cases (about 5 minutes on 2 cores)
+    python benchmarks/all.py --full     # also the large ones of the per-issue scripts
+
+The per-issue scripts beside this one measure each subject in depth (beam_modes.py,
+shell_solvers.py, shell_vs_calculix.py, vehicle.py, viewer.py, sweep.py); this one runs a
+representative case of each through the public API or the command line and prints
+``case | size | seconds | peak MB | target``. Speed targets live here, never in the tests.
+"""
+
+import argparse
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+
+CASES = [
+    # (case, size, python code or CLI args, target)
+    ("beam modes, Euler-Bernoulli", "10 000 elements, 20 modes",
+     "from studies.config import parse_config; from studies.modes import modal_analysis; "
+     "modal_analysis(parse_config({'carbody': {'beam': {'elements': 10000}}}))", "< 5 s"),
+    ("beam modes, Timoshenko", "100 000 elements, 20 modes",
+     "from studies.config import parse_config; from studies.modes import modal_analysis; "
+     "modal_analysis(parse_config({'carbody': {'beam': {'theory': 'timoshenko', "
+     "'elements': 100000}}}))", "< 20 s"),
+    ("shell modes, default body", "41 k DOF, 80 modes",
+     ["reduce", "studies/defaults/seed000_shell.yaml", "--out", "{tmp}/body"], "< 30 s"),
+    ("PEM ride, default beam vehicle", "4 speeds, 2500 lines", ["ride"], "< 5 s"),
+    ("reproduce seed 000", "4 devices x 6 speeds, time domain", ["reproduce", "wang2022"],
+     "< 30 s"),
+    ("mode-count convergence, default beam", "0..20 modes, mesh study",
+     ["convergence", "--json", "{tmp}/conv.json"], "< 20 s"),
+    ("viewer HTML, default shell", "3 modes",
+     ["view", "studies/defaults/seed000_shell.yaml", "--mode", "1", "2", "3", "--html",
+      "{tmp}/modes.html"], "< 30 s"),
+    ("carbody run (the main job)", "default shell vehicle, 5 devices",
+     ["run", "--out", "{tmp}/report"], "< 300 s"),
+]
+FULL = [
+    ("shell modes, fine mesh", "element 0.1 m (~250 k DOF), 30 modes",
+     "from studies.config import builtin_config; from studies.modes import modal_analysis; "
+     "import dataclasses as d; c = builtin_config('seed000_shell'); "
+     "modal_analysis(d.replace(c, carbody=d.replace(c.carbody, shell=d.replace("
+     "c.carbody.shell, element_size=0.1))))", "< 120 s"),
+    ("shell convergence, default", "0..80 modes, mesh study",
+     ["convergence", "studies/defaults/seed000_shell.yaml", "--json", "{tmp}/sconv.json"],
+     "< 300 s"),
+]
+
+
+_WRAPPER = """
+import json, resource, sys
+what = json.loads(sys.argv[1])
+if isinstance(what, str):
+    exec(what)
+else:
+    from studies.cli import main
+    code = main(what)
+    if code:
+        sys.exit(code)
+print("MAXRSS", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def run_case(what, tmp):
+    """(seconds, peak MB) of one case in a fresh process."""
+    import json
+
+    if not isinstance(what, str):
+        what = [a.format(tmp=tmp) for a in what]
+    start = time.perf_counter()
+    done = subprocess.run([sys.executable, "-c", _WRAPPER, json.dumps(what)],
+                          capture_output=True, text=True,
+                          cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    seconds = time.perf_counter() - start
+    if done.returncode != 0:
+        raise RuntimeError(f"{what}: exit {done.returncode}\n{done.stderr[-2000:]}")
+    kib = int(done.stdout.strip().splitlines()[-1].split()[1])
+    return seconds, kib / 1024.0
+
+
+def machine():
+    """One line: CPU, cores, memory, Python and BLAS."""
+    try:
+        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
+                   if line.startswith("model name"))
+    except (OSError, StopIteration):
+        cpu = platform.processor() or platform.machine()
+    memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
+    import numpy
+    import scipy
+
+    return (f"{cpu}, {os.cpu_count()} cores, {memory:.0f} GiB, Python "
+            f"{platform.python_version()}, numpy {numpy.__version__}, scipy {scipy.__version__}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--full", action="store_true", help="also the large cases")
+    args = parser.parse_args()
+    print(f"machine: {machine()}\n")
+    print("| case | size | seconds | peak MB | target |")
+    print("|:---|:---|---:|---:|:---|")
+    with tempfile.TemporaryDirectory() as tmp:
+        for case, size, what, target in CASES + (FULL if args.full else []):
+            seconds, peak = run_case(what, tmp)
+            print(f"| {case} | {size} | {seconds:.1f} | {peak:.0f} | {target} |", flush=True)
+    print("\npeak MB: the peak resident set of the case's process (ru_maxrss)")
+
+
+if __name__ == "__main__":
+    main()
