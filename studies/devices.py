@@ -26,8 +26,6 @@ from coupling.pseudo_excitation import transmissibility
 from coupling.state_space import (
     acceleration,
     controller_gain,
-    pitch_acceleration,
-    secondary_deflection,
     vehicle_state_space,
     with_controller_states,
     with_state_feedback,
@@ -43,6 +41,7 @@ from .papers import (
     KHADANGA_SENSOR_NOISE,
     PT_DEVICE,
     WANG2022,
+    lqg_outputs,
     lqr_device_gain,
 )
 from .ride import frequency_grid, ride_study
@@ -117,12 +116,7 @@ def device_systems(config, name, reduced=None, speeds_kmh=None):
             systems.append((with_state_feedback(open_loop, gain), None))
         return vehicle, systems
     # LQG: seed 001's active secondary suspension
-    length = config.carbody.length
-    bogie_x = [b.x for b in vehicle.bogies]
-    performance = [acceleration(length / 2), pitch_acceleration(), secondary_deflection(0),
-                   secondary_deflection(1)]
-    measured = [acceleration(bogie_x[0]), acceleration(bogie_x[1]), secondary_deflection(0),
-                secondary_deflection(1)]
+    performance, measured = lqg_outputs(vehicle)
     p = len(performance)
     plant = vehicle_state_space(matrices, performance + measured + outputs,
                                 matrices.actuator_matrix("secondary"))

@@ -42,6 +42,7 @@ __all__ = [
     "coupled_frequencies_hz",
     "format_reproduction",
     "khadanga",
+    "lqg_outputs",
     "lqr_device_gain",
     "realisability",
     "lqr_device_plant",
@@ -325,6 +326,21 @@ KHADANGA_FORCE_WEIGHT = 1.0e-9  # 1/N^2: 1 m/s^2 is worth about 30 kN of actuato
 KHADANGA_SENSOR_NOISE = np.array([1e-2, 1e-2, 1e-4, 1e-4]) ** 2  # intensities, (unit)^2 s
 
 
+def lqg_outputs(vehicle):
+    """Seed 001's LQG outputs: (performance, measured) lists of coupling.state_space outputs.
+
+    Performance: mid-body and pitch accelerations, both secondary deflections (the regulator's
+    cost); measured: the accelerations over both bogies and both secondary deflections.
+    """
+    length = vehicle.carbody.length
+    bogie_x = [b.x for b in vehicle.bogies]
+    performance = [acceleration(length / 2), pitch_acceleration(), secondary_deflection(0),
+                   secondary_deflection(1)]
+    measured = [acceleration(bogie_x[0]), acceleration(bogie_x[1]), secondary_deflection(0),
+                secondary_deflection(1)]
+    return performance, measured
+
+
 def khadanga(convention="physical", pade_order=2, time_domain=True):
     """Seed 001's passive vehicle and its LQG active secondary suspension.
 
@@ -343,12 +359,7 @@ def khadanga(convention="physical", pade_order=2, time_domain=True):
     config = builtin_config("khadanga")
     vehicle = build_vehicle(config)
     matrices = vehicle_matrices(vehicle)
-    length = config.carbody.length
-    bogie_x = [b.x for b in vehicle.bogies]
-    performance = [acceleration(length / 2), pitch_acceleration(), secondary_deflection(0),
-                   secondary_deflection(1)]
-    measured = [acceleration(bogie_x[0]), acceleration(bogie_x[1]), secondary_deflection(0),
-                secondary_deflection(1)]
+    performance, measured = lqg_outputs(vehicle)
     rates = [secondary_deflection_rate(0), secondary_deflection_rate(1)]
     plant = vehicle_state_space(matrices, performance + measured + rates,
                                 matrices.actuator_matrix("secondary"))
