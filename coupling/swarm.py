@@ -16,15 +16,30 @@ Conventions: the objective always receives points in the original (not log) spac
 non-finite value (a failed design) counts as :math:`+\infty` and is never chosen as a best
 point; velocities are clamped to ``max_velocity`` times the box width (per component, in the
 search space); a particle that would leave the box stops on its wall with that velocity
-component set to zero. Results are reproducible for a given ``seed``.
+component set to zero. Results are reproducible for a given ``seed``, and the same whatever
+``map`` evaluates the particles (the builtin one, a process pool, a Dask cluster).
 """
 
+import builtins
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 __all__ = ["SwarmResult", "particle_swarm"]
+
+
+class _Guarded:
+    """``objective(x)`` as a float, ``inf`` for the exceptions of ``catch`` (picklable)."""
+
+    def __init__(self, objective, catch):
+        self.objective, self.catch = objective, catch
+
+    def __call__(self, x):
+        try:
+            return float(self.objective(x))
+        except self.catch:
+            return math.inf
 
 
 @dataclass(frozen=True)
@@ -58,7 +73,7 @@ def _schedule(inertia, n_iterations):
 
 def particle_swarm(objective, lower, upper, n_particles=80, n_iterations=300, inertia=0.58,
                    acceleration=1.52, log_scale=True, seed=0, vectorised=False, tolerance=None,
-                   stall_iterations=50, max_velocity=0.2, catch=()):
+                   stall_iterations=50, max_velocity=0.2, catch=(), map=None):
     """Minimise ``objective`` over the box ``[lower, upper]``.
 
     Parameters
@@ -94,6 +109,11 @@ def particle_swarm(objective, lower, upper, n_particles=80, n_iterations=300, in
     catch : tuple of exception types
         Exceptions of these types raised by the objective (e.g. ``(ControlError,)``) count as
         failed designs (``inf``); others propagate.
+    map : callable, optional
+        ``map(f, points) -> values`` in the order of ``points``: how the particles of one
+        iteration are evaluated, e.g. ``ex.map`` of a studies.executor (then ``objective`` and
+        ``catch`` must be picklable). Default: the builtin map, one after another. Not with
+        ``vectorised``.
 
     Returns
     -------
@@ -113,7 +133,11 @@ def particle_swarm(objective, lower, upper, n_particles=80, n_iterations=300, in
             raise ValueError(f"{name} must be an integer >= {least}, got {value!r}")
     if not max_velocity > 0.0:
         raise ValueError(f"max_velocity must be positive, got {max_velocity!r}")
-    c1, c2 = (float(acceleration),) * 2 if np.ndim(acceleration) == 0 else map(float, acceleration)
+    if vectorised and map is not None:
+        raise ValueError("map evaluates one point per call; it does not apply with vectorised")
+    evaluate_all = map or builtins.map
+    c1, c2 = ((float(acceleration),) * 2 if np.ndim(acceleration) == 0
+              else (float(a) for a in acceleration))
     weights = _schedule(inertia, n_iterations)
     n_particles, n_iterations, dim = int(n_particles), int(n_iterations), lo.size
 
@@ -134,12 +158,8 @@ def particle_swarm(objective, lower, upper, n_particles=80, n_iterations=300, in
                 raise ValueError(f"vectorised objective: expected shape ({n_particles},), "
                                  f"got {f.shape}")
         else:
-            f = np.empty(n_particles)
-            for i, x in enumerate(X):
-                try:
-                    f[i] = float(objective(x))
-                except catch:
-                    f[i] = math.inf
+            f = np.fromiter(evaluate_all(_Guarded(objective, catch), list(X)), float,
+                            count=n_particles)
         return np.where(np.isfinite(f), f, math.inf)  # nan and -inf are failures too
 
     rng = np.random.default_rng(seed)

@@ -4,6 +4,9 @@ All runs are seeded. The seed-000 settings (80 particles, 300 iterations, w = 0.
 c1 = c2 = 1.52) are the defaults; smaller swarms keep the file well under a second.
 """
 
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -23,6 +26,14 @@ def rosenbrock_log(x):
     """Rosenbrock in z = log10 x; minimum 0 at z = (1, 1), i.e. x = (10, 10)."""
     z = np.log10(x)
     return float(100.0 * (z[1] - z[0] ** 2) ** 2 + (1.0 - z[0]) ** 2)
+
+
+def half_fails(x):  # infeasible (inf, nan or an exception) wherever q1 > 1
+    if x[0] > 10.0:
+        raise ControlError("no stabilising solution")
+    if x[0] > 1.0:
+        return np.nan if x[1] > 1.0 else np.inf
+    return shifted_sphere(x)
 
 
 def test_shifted_sphere_in_log_space_with_seed_000_settings():
@@ -66,13 +77,6 @@ def test_vectorised_equals_pointwise():
 
 
 def test_failed_designs_are_never_chosen():
-    def half_fails(x):  # infeasible (inf, nan or an exception) wherever q1 > 1
-        if x[0] > 10.0:
-            raise ControlError("no stabilising solution")
-        if x[0] > 1.0:
-            return np.nan if x[1] > 1.0 else np.inf
-        return shifted_sphere(x)
-
     r = particle_swarm(half_fails, LOWER, UPPER, n_particles=20, n_iterations=60,
                        catch=(ControlError,))
     assert np.isfinite(r.best_value)
@@ -122,6 +126,26 @@ def test_bad_inputs(kwargs, match):
     args = dict(lower=[1e-3], upper=[1e3]) | kwargs
     with pytest.raises(ValueError, match=match):
         particle_swarm(lambda x: 0.0, **args)
+
+
+def test_a_process_pool_map_gives_the_builtin_maps_result():
+    kwargs = dict(n_particles=12, n_iterations=15, seed=5, catch=(ControlError,))
+    serial = particle_swarm(half_fails, LOWER, UPPER, **kwargs)
+    method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context(method)) as pool:
+        pooled = particle_swarm(half_fails, LOWER, UPPER, map=pool.map, **kwargs)
+        with pytest.raises(ControlError):  # not caught unless asked, from a worker too
+            particle_swarm(half_fails, LOWER, UPPER, n_particles=20, n_iterations=5,
+                           map=pool.map)
+    np.testing.assert_array_equal(pooled.best, serial.best)
+    np.testing.assert_array_equal(pooled.history, serial.history)
+    assert pooled.n_evaluations == serial.n_evaluations
+    assert np.isfinite(serial.best_value) and serial.best[0] <= 1.0
+
+
+def test_map_does_not_apply_to_a_vectorised_objective():
+    with pytest.raises(ValueError, match="does not apply with vectorised"):
+        particle_swarm(shifted_sphere, LOWER, UPPER, vectorised=True, map=map)
 
 
 def test_unknown_keyword_is_an_error():
