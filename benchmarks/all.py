@@ -38,6 +38,10 @@ CASES = [
     ("viewer HTML, default shell", "3 modes",
      ["view", "studies/defaults/seed000_shell.yaml", "--mode", "1", "2", "3", "--html",
       "{tmp}/modes.html"], "< 30 s"),
+    ("sweep, default shell vehicle", "3 values x 4 devices x 6 speeds, cold cache, 2 processes",
+     "import sys, tempfile; sys.path.insert(0, 'benchmarks'); from sweep import sweep_config; "
+     "from studies.sweep import sweep; d = tempfile.TemporaryDirectory(); "
+     "sweep(sweep_config(False), cache_dir=d.name, progress=False); d.cleanup()", "< 30 s"),
     ("carbody run (the main job)", "default shell vehicle, 5 devices",
      ["run", "--out", "{tmp}/report"], "< 300 s"),
 ]

@@ -10,13 +10,16 @@ closed-form beam or the reduced FE body of ``vehicle.carbody.modes: fe``):
   and a force weight of 1e-9 1/N^2 (the LQG's: 1 m/s^2 is worth about 30 kN); the weights were
   tuned for the paper's two-mode body, so on another carbody they are a starting point, not an
   optimum (where they give no stabilising design the speed is reported as failed);
-- ``LQG``: seed 001's active secondary suspension (LQG, the weights and noise of
-  studies.papers.khadanga) on the passive PIB vehicle, designed on the configured track;
+- ``LQG``: seed 001's active secondary suspension (LQG, the weights of
+  studies.papers.khadanga) on the passive PIB vehicle, designed on the configured track (an
+  FRA spectrum with seed 001's Omega_r = 0.0206 rad/m, as its shaping filter needs);
 - ``configured``: the vehicle exactly as configured.
 
 Outputs at the body centre and over each bogie; a design that cannot be solved is reported
 (``errors``) with null values, not raised.
 """
+
+import dataclasses
 
 import numpy as np
 
@@ -38,7 +41,6 @@ from .config import ConfigError
 from .papers import (
     KHADANGA_FORCE_WEIGHT,
     KHADANGA_Q0,
-    KHADANGA_SENSOR_NOISE,
     PT_DEVICE,
     WANG2022,
     lqg_outputs,
@@ -51,6 +53,11 @@ __all__ = ["DEVICES", "device_ride", "device_systems"]
 
 DEVICES = ("PT", "PIB", "SAT", "SAIB", "LQG")
 FORCE_WEIGHT = KHADANGA_FORCE_WEIGHT  # 1/N^2 on the LQR device force, as the LQG
+# LQG sensor noise intensities: accelerometers 1e-2 m/s^2, deflection sensors 1 mm (seed 001
+# gives none; its reproduction takes 0.1 mm, which leaves V too small for a Kalman gain of
+# rounding-level accuracy once the carbody has tens of FE modes)
+LQG_SENSOR_NOISE = np.array([1e-2, 1e-2, 1e-3, 1e-3]) ** 2
+FRA_DESIGN_OMEGA_R = 0.0206  # rad/m: seed 001's stable shaping filter of the FRA spectrum
 VARIANTS = (*DEVICES, "configured")
 
 
@@ -121,6 +128,8 @@ def device_systems(config, name, reduced=None, speeds_kmh=None):
     plant = vehicle_state_space(matrices, performance + measured + outputs,
                                 matrices.actuator_matrix("secondary"))
     spectrum = track_spectrum(config.track.spectrum)
+    if spectrum.kind == "fra" and spectrum.Omega_r == 0.0:  # design on a stable filter
+        spectrum = dataclasses.replace(spectrum, Omega_r=FRA_DESIGN_OMEGA_R)
     for kmh in speeds:
         try:
             track = track_model(spectrum, kmh / 3.6, vehicle.wheelset_x, 2)
@@ -128,7 +137,7 @@ def device_systems(config, name, reduced=None, speeds_kmh=None):
             Q, R, N = output_weights(C[:p], D[:p], KHADANGA_Q0, "correct",
                                      input_weight=KHADANGA_FORCE_WEIGHT)
             controller = lqg(A, B, G, C[p: 2 * p], D[p: 2 * p], Q, R, N, np.eye(1),
-                             np.diag(KHADANGA_SENSOR_NOISE))
+                             np.diag(LQG_SENSOR_NOISE))
         except (ControlError, ValueError) as e:
             systems.append((None, str(e)))
             continue
@@ -143,8 +152,6 @@ def device_systems(config, name, reduced=None, speeds_kmh=None):
 
 def _select_outputs(system, rows):
     """The system with only the output rows ``rows``."""
-    import dataclasses
-
     return dataclasses.replace(
         system, C=system.C[rows], D_track=system.D_track[rows], D_rate=system.D_rate[rows],
         D_control=system.D_control[rows], outputs=tuple(system.outputs[i] for i in rows))
