@@ -67,9 +67,16 @@ def _config(args):
 def _reproduce(args):
     from .papers import format_reproduction, khadanga, wang2022
 
-    if args.paper == "wang2022":
-        result = wang2022(args.convention, form=args.form, time_domain=not args.no_time_domain,
-                          tune=args.tune, seed=args.seed)
+    if args.paper == "wang2022" and args.tune:
+        from .executor import executor
+
+        kind = "dask" if args.scheduler else "local"
+        with executor(kind, args.scheduler, args.workers) as ex:
+            result = wang2022(args.convention, form=args.form,
+                              time_domain=not args.no_time_domain, tune=True, seed=args.seed,
+                              map=ex.map)
+    elif args.paper == "wang2022":
+        result = wang2022(args.convention, form=args.form, time_domain=not args.no_time_domain)
     else:
         result = khadanga(args.convention, time_domain=not args.no_time_domain)
     _report(format_reproduction(result), result, args.json)
@@ -198,6 +205,10 @@ def _parser():
     reproduce.add_argument("--tune", action="store_true",
                            help="wang2022: tune the LQR weights by particle swarm (~10 min)")
     reproduce.add_argument("--seed", type=int, default=0, help="seed of the particle swarm")
+    reproduce.add_argument("--workers", type=int, default=2,
+                           help="--tune: local processes evaluating the swarm (default 2)")
+    reproduce.add_argument("--scheduler", metavar="ADDRESS",
+                           help="--tune: evaluate the swarm on a Dask cluster (tcp://host:8786)")
     reproduce.add_argument("--json", metavar="OUT", help="also write the results as JSON")
     reproduce.set_defaults(run=_reproduce)
 

@@ -39,6 +39,7 @@ from .vehicle_model import build_vehicle
 __all__ = [
     "KHADANGA",
     "WANG2022",
+    "DeviceWeightsObjective",
     "coupled_frequencies_hz",
     "format_reproduction",
     "khadanga",
@@ -189,7 +190,7 @@ CORRECT_FORM_INPUT_WEIGHT = 1e-12  # 1/N^2: removes the invariant zero at s = 0 
 
 
 def wang2022(convention="physical", form="paper", time_domain=True, input_weight=None,
-             tune=False, seed=0):
+             tune=False, seed=0, map=None):
     """Seed 000's four devices over its six speeds.
 
     Parameters
@@ -207,6 +208,8 @@ def wang2022(convention="physical", form="paper", time_domain=True, input_weight
         device on 2 cores) instead of taking the paper's Tables 2 and 4.
     seed : int
         Seed of the swarm.
+    map : callable, optional
+        Evaluates the swarm's particles (an executor's ``map``; see tune_device_weights).
 
     Returns
     -------
@@ -248,7 +251,8 @@ def wang2022(convention="physical", form="paper", time_domain=True, input_weight
         if tune:
             entry["weights"] = [
                 tune_device_weights(matrices, kmh, form, input_weight, seed=seed,
-                                    convention=convention, spectrum=spectrum).best.tolist()
+                                    convention=convention, spectrum=spectrum,
+                                    map=map).best.tolist()
                 for kmh in SPEEDS
             ]
             entry["weights_source"] = f"particle swarm, 80 x 300, seed {seed}"
@@ -410,14 +414,42 @@ def khadanga(convention="physical", pade_order=2, time_domain=True):
     }
 
 
+class DeviceWeightsObjective:
+    """Seed 000's eq. (37) for LQR weights (q1, q2, q3): picklable, for any executor's map.
+
+    The sum over z_b'' (mid-body), theta_b'' and z_3'' of the closed-loop RMS over the
+    passive (no force) RMS; a design the LQR cannot solve is infinitely bad.
+    """
+
+    def __init__(self, plant, responses, track_psd, d_omega, form, input_weight):
+        self.plant, self.responses = plant, responses
+        self.track_psd, self.d_omega = track_psd, d_omega
+        self.form, self.input_weight = form, input_weight
+        self.reference = self.rms(responses.Y_track)
+
+    def rms(self, outputs):
+        """RMS of the first three outputs, from responses per unit track amplitude."""
+        return np.sqrt(np.sum(np.abs(outputs[:, :3]) ** 2 * self.track_psd[:, None], axis=0)
+                       * self.d_omega)
+
+    def __call__(self, weights):
+        """The objective at ``weights`` (q1, q2, q3); ``inf`` for a failed design."""
+        try:
+            gain = lqr_device_gain(None, weights, self.form, self.input_weight, self.plant)
+        except ControlError:
+            return np.inf
+        return float(np.sum(self.rms(self.responses.closed_loop(gain)) / self.reference))
+
+
 def tune_device_weights(matrices, kmh, form="correct", input_weight=1e-12, n_particles=80,
-                        n_iterations=300, seed=0, convention="physical", spectrum=None):
+                        n_iterations=300, seed=0, convention="physical", spectrum=None,
+                        map=None):
     """Particle-swarm tuning of seed 000's LQR weights (q1, q2, q3) at one speed.
 
     Seed 000 section 3: 80 particles, 300 iterations, inertia 0.58, acceleration 1.52, each
-    weight between 1e-6 and 1e6 searched in log scale; the objective is its eq. (37), the sum
-    of the RMS of z_b'' (mid-body), theta_b'' and z_3'' with control over those without.
-    Designs the LQR cannot solve count as infinitely bad.
+    weight between 1e-6 and 1e6 searched in log scale; the objective is its eq. (37)
+    (:class:`DeviceWeightsObjective`). ``map`` evaluates the particles of an iteration, e.g.
+    ``ex.map`` of a studies.executor: local processes or a Dask cluster, same result.
 
     Returns
     -------
@@ -429,20 +461,8 @@ def tune_device_weights(matrices, kmh, form="correct", input_weight=1e-12, n_par
     v = kmh / 3.6
     omega, d_omega = frequency_grid((0.3, 100.0), 2500)
     S = track_input_psd(spectrum, omega, v, convention)
-    responses = feedback_response(plant, omega, (x - x[0]) / v)
-
-    def rms(outputs):
-        return np.sqrt(np.sum(np.abs(outputs[:, :3]) ** 2 * S[:, None], axis=0) * d_omega)
-
-    reference = rms(responses.Y_track)  # the passive device: no force
-
-    def objective(weights):
-        try:
-            gain = lqr_device_gain(matrices, weights, form, input_weight, plant)
-        except ControlError:
-            return np.inf
-        return float(np.sum(rms(responses.closed_loop(gain)) / reference))
-
+    objective = DeviceWeightsObjective(plant, feedback_response(plant, omega, (x - x[0]) / v),
+                                       S, d_omega, form, input_weight)
     return particle_swarm(objective, [1e-6] * 3, [1e6] * 3, n_particles=n_particles,
                           n_iterations=n_iterations, inertia=0.58, acceleration=1.52,
-                          log_scale=True, seed=seed)
+                          log_scale=True, seed=seed, map=map)
