@@ -19,6 +19,16 @@ def _pyplot():
     return plt
 
 
+def _mesh_ticks(ax, values):
+    """Ticks at the mesh values only, plainly labelled (log axes crowd their minor labels)."""
+    from matplotlib.ticker import FixedLocator, NullFormatter, NullLocator
+
+    ax.xaxis.set_major_locator(FixedLocator(values))
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xticklabels([f"{v:.3g}" for v in values])
+
+
 def save_figure(figure, path):
     """Write a matplotlib figure as PNG to ``path`` atomically and close it."""
     buffer = io.BytesIO()
@@ -45,8 +55,8 @@ def convergence_figure(result, path):
         ax.set_xlabel("elastic modes kept")
         ax.set_title(title)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8, title="solid: modes only\ndashed: + residual modes",
-                   title_fontsize=8)
+    axes[0].legend(fontsize=7, title="solid: modes only\ndashed: + residual modes",
+                   title_fontsize=7, loc="lower right", framealpha=0.9)
     mesh = result.get("mesh")
     if mesh:
         ax = axes[2]
@@ -56,7 +66,8 @@ def convergence_figure(result, path):
             error = np.abs(table[:-1, j] / finest[j] - 1.0)
             ax.loglog(mesh["values"][:-1], np.where(error > 0, error, np.nan), "-o", ms=3,
                       label=label)
-        ax.set_xlabel(mesh["parameter"])
+        _mesh_ticks(ax, mesh["values"][:-1])
+        ax.set_xlabel(mesh["parameter"].replace("_", " "))
         ax.set_title("frequency change against the finest mesh")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7)
@@ -152,6 +163,7 @@ def frequency_convergence_figure(mesh, path):
         change = np.abs(table[:-1, j] / table[-1, j] - 1.0)
         axes[1].loglog(mesh["values"][:-1], np.where(change > 0, change, np.nan), "-o", ms=3,
                        label=label)
+    _mesh_ticks(axes[1], mesh["values"][:-1])
     axes[0].set_ylabel("frequency (Hz)")
     axes[1].set_ylabel("|f / f(finest) - 1|")
     for ax in axes:

@@ -13,7 +13,7 @@ import logging
 import time
 from pathlib import Path
 
-from .config import builtin_config, config_to_dict, load_config
+from .config import ConfigError, builtin_config, config_to_dict, load_config
 from .convergence import convergence_study
 from .devices import DEVICES, device_ride
 from .modes import modal_analysis, modes_summary
@@ -66,7 +66,8 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True):
     out_dir : str or Path
         Created if missing; files in it are replaced atomically.
     devices : sequence of str
-        Variants of studies.devices.
+        Variants of studies.devices; without an underframe device in the config only
+        ``configured`` and ``LQG`` run.
     mesh : bool
         Include the mesh-convergence study (three solves).
 
@@ -79,7 +80,14 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True):
     from .report import write_report
 
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ConfigError(f"--out {out}: cannot create the report folder "
+                          f"({e.strerror or e})") from e
+    if not config.vehicle.devices:
+        devices = [d for d in devices if d not in ("PT", "PIB", "SAT", "SAIB")]
+        devices = ["configured", *(d for d in devices if d != "configured")]
     config = dataclasses.replace(config, vehicle=dataclasses.replace(
         config.vehicle, carbody=dataclasses.replace(config.vehicle.carbody, modes="fe")))
     n_solve = max(config.analysis.n_modes, config.carbody.reduction.n_modes, 1)

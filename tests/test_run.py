@@ -93,3 +93,18 @@ def test_default_run_from_the_command_line(tmp_path, monkeypatch, capsys):
     assert {p.name for p in out.iterdir()} == EXPECTED
     printed = capsys.readouterr().out
     assert "report: " in printed and "41220 DOF" in printed
+
+
+def test_a_vehicle_without_a_device_runs_the_suspension_variants(tmp_path):
+    config = parse_config({"carbody": {"beam": {"elements": 30}, "reduction": {"n_modes": 4}},
+                           "track": {"speeds_kmh": [250]}, "response": {"lines": 300}})
+    results = run_study(config, tmp_path, mesh=False)
+    assert list(results["devices"]) == ["configured", "LQG"]
+    assert "frequency_convergence.png" not in {p.name for p in tmp_path.iterdir()}
+
+
+def test_an_unwritable_report_folder_is_a_user_error(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["run", "--out", str(blocker / "report")]) == 2
+    assert "cannot create the report folder" in capsys.readouterr().err
