@@ -16,10 +16,9 @@ The live server (studies.viewer_server) is meshcat's own tornado/ZMQ bridge run 
 process, with three of its defects designed out (shared/notes/viewer-facts.md): it listens
 on 127.0.0.1 only (its ``Application.listen`` binds every interface), logs nothing per page
 load (its stderr logging hangs it when piped) and replays a page's scene objects first.
-Ctrl-C or SIGTERM
-stops the loop and closes the sockets; no child process is started. The ``--html`` file is
-written with no server at all: the same page with meshcat's viewer script inline and each
-command as base64 msgpack, written atomically.
+Ctrl-C or SIGTERM stops the loop and closes the sockets; no child process is started. The
+``--html`` file is written with no server at all: the same page with meshcat's viewer script
+inline and each command as base64 msgpack, written atomically.
 """
 
 import logging
