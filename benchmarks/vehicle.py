@@ -30,7 +30,8 @@ from coupling.state_space import (  # noqa: E402
 from coupling.track import german_spectrum  # noqa: E402
 from coupling.vehicle import vehicle_matrices  # noqa: E402
 from fem.closed_forms import free_free_roots  # noqa: E402
-from studies.papers import lqr_device_gain, tune_device_weights  # noqa: E402
+from studies.papers import lqr_device_gain  # noqa: E402
+from studies.tuning import tune_device_weights  # noqa: E402
 
 OMEGA = np.linspace(0.6 * np.pi, 200 * np.pi, 2500)
 

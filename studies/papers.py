@@ -12,7 +12,6 @@ import numpy as np
 
 from coupling.control import ControlError, lqg, lqr, output_weights, power_injection_share
 from coupling.parameters import Device
-from coupling.pseudo_excitation import feedback_response
 from coupling.simulate import simulate, simulate_clipped, wheelset_inputs
 from coupling.state_space import (
     acceleration,
@@ -27,19 +26,17 @@ from coupling.state_space import (
     with_controller_states,
     with_state_feedback,
 )
-from coupling.swarm import particle_swarm
 from coupling.track import fra_spectrum, track_realisation, track_spectrum
 from coupling.track_model import augment_with_track, track_model
 from coupling.vehicle import vehicle_matrices
 
 from .config import builtin_config
-from .ride import frequency_grid, ride_study, track_input_psd
+from .ride import ride_study
 from .vehicle_model import build_vehicle
 
 __all__ = [
     "KHADANGA",
     "WANG2022",
-    "DeviceWeightsObjective",
     "coupled_frequencies_hz",
     "format_reproduction",
     "khadanga",
@@ -48,7 +45,6 @@ __all__ = [
     "realisability",
     "lqr_device_plant",
     "modal_controllability",
-    "tune_device_weights",
     "wang2022",
 ]
 
@@ -249,6 +245,8 @@ def wang2022(convention="physical", form="paper", time_domain=True, input_weight
                       "weights": WANG2022["weights"][name], "errors": [],
                       "control_force_rms_n": [], "realisability": []})
         if tune:
+            from .tuning import tune_device_weights  # tuning imports this module
+
             entry["weights"] = [
                 tune_device_weights(matrices, kmh, form, input_weight, seed=seed,
                                     convention=convention, spectrum=spectrum,
@@ -412,57 +410,3 @@ def khadanga(convention="physical", pade_order=2, time_domain=True):
                   "improvement_percent": KHADANGA["improvement_percent"]},
         "units": {"rms": "m/s^2, rad/s^2, m, m (one per output)", "control_force_rms_n": "N"},
     }
-
-
-class DeviceWeightsObjective:
-    """Seed 000's eq. (37) for LQR weights (q1, q2, q3): picklable, for any executor's map.
-
-    The sum over z_b'' (mid-body), theta_b'' and z_3'' of the closed-loop RMS over the
-    passive (no force) RMS; a design the LQR cannot solve is infinitely bad.
-    """
-
-    def __init__(self, plant, responses, track_psd, d_omega, form, input_weight):
-        self.plant, self.responses = plant, responses
-        self.track_psd, self.d_omega = track_psd, d_omega
-        self.form, self.input_weight = form, input_weight
-        self.reference = self.rms(responses.Y_track)
-
-    def rms(self, outputs):
-        """RMS of the first three outputs, from responses per unit track amplitude."""
-        return np.sqrt(np.sum(np.abs(outputs[:, :3]) ** 2 * self.track_psd[:, None], axis=0)
-                       * self.d_omega)
-
-    def __call__(self, weights):
-        """The objective at ``weights`` (q1, q2, q3); ``inf`` for a failed design."""
-        try:
-            gain = lqr_device_gain(None, weights, self.form, self.input_weight, self.plant)
-        except ControlError:
-            return np.inf
-        return float(np.sum(self.rms(self.responses.closed_loop(gain)) / self.reference))
-
-
-def tune_device_weights(matrices, kmh, form="correct", input_weight=1e-12, n_particles=80,
-                        n_iterations=300, seed=0, convention="physical", spectrum=None,
-                        map=None):
-    """Particle-swarm tuning of seed 000's LQR weights (q1, q2, q3) at one speed.
-
-    Seed 000 section 3: 80 particles, 300 iterations, inertia 0.58, acceleration 1.52, each
-    weight between 1e-6 and 1e6 searched in log scale; the objective is its eq. (37)
-    (:class:`DeviceWeightsObjective`). ``map`` evaluates the particles of an iteration, e.g.
-    ``ex.map`` of a studies.executor: local processes or a Dask cluster, same result.
-
-    Returns
-    -------
-    coupling.swarm.SwarmResult
-    """
-    spectrum = spectrum or track_spectrum("german_low")
-    plant = lqr_device_plant(matrices)
-    x = matrices.vehicle.wheelset_x
-    v = kmh / 3.6
-    omega, d_omega = frequency_grid((0.3, 100.0), 2500)
-    S = track_input_psd(spectrum, omega, v, convention)
-    objective = DeviceWeightsObjective(plant, feedback_response(plant, omega, (x - x[0]) / v),
-                                       S, d_omega, form, input_weight)
-    return particle_swarm(objective, [1e-6] * 3, [1e6] * 3, n_particles=n_particles,
-                          n_iterations=n_iterations, inertia=0.58, acceleration=1.52,
-                          log_scale=True, seed=seed, map=map)

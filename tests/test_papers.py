@@ -116,7 +116,7 @@ def test_bogie_pitch_and_antisymmetric_modes_are_uncontrollable_from_a_mid_body_
 def test_weight_tuning_gives_the_same_swarm_on_local_processes():
     # the reference is the same swarm evaluated one particle after another in this process
     from studies.executor import executor
-    from studies.papers import tune_device_weights
+    from studies.tuning import tune_device_weights
     from studies.vehicle_model import build_vehicle
 
     matrices = vehicle_matrices(build_vehicle(builtin_config("wang2022")))
