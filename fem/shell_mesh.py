@@ -26,6 +26,7 @@ from scipy.spatial import cKDTree
 
 __all__ = [
     "ShellMesh",
+    "split_quads",
     "boundary_edges",
     "check_conforming",
     "face_areas",
@@ -266,3 +267,20 @@ def remove_unused_nodes(mesh):
     new[kept] = np.arange(len(kept))
     return replace(mesh, nodes=mesh.nodes[kept], quads=new[mesh.quads],
                    triangles=new[mesh.triangles], beams=new[mesh.beams]), kept
+
+
+def split_quads(quads):
+    """Split quadrilaterals into two triangles each, along the 0-2 diagonal.
+
+    Parameters
+    ----------
+    quads : (n_quads, 4) int
+        Corner node indices in cyclic order.
+
+    Returns
+    -------
+    (2 n_quads, 3) int
+        Triangles ``(0, 1, 2)`` and ``(0, 2, 3)`` of each quad, in the quads' orientation.
+    """
+    quads = np.asarray(quads, dtype=np.int64).reshape(-1, 4)
+    return quads[:, [0, 1, 2, 0, 2, 3]].reshape(-1, 3)

@@ -17,6 +17,7 @@ exists only beside a complete ``.npz``; the reader checks the schema, the units,
 and the hash, and names what is wrong.
 """
 
+import dataclasses
 import hashlib
 import io
 import os
@@ -73,6 +74,15 @@ class ReducedBody:
     def n_modes(self):
         """Number of modes in the file."""
         return len(self.frequency_hz)
+
+    def subset(self, modes):
+        """The body with only the modes ``modes`` (indices), without the nodal shapes."""
+        modes = np.asarray(modes, int)
+        return dataclasses.replace(
+            self, frequency_hz=self.frequency_hz[modes], damping_ratio=self.damping_ratio[modes],
+            modal_mass=self.modal_mass[modes], point_shapes=self.point_shapes[:, :, modes],
+            labels=tuple(self.labels[i] for i in modes) if self.labels else (),
+            node_shapes=None)
 
     def point_index(self, name):
         """Position of the named point in ``point_shapes``."""

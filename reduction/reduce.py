@@ -7,10 +7,13 @@ stay mass-normalised (unit modal mass). :func:`floor_line_points` adds the point
 vehicle model reads the body's vertical motion between the suspension seats.
 """
 
+import dataclasses
+
 import numpy as np
 import scipy.sparse as sp
 
 from fem.eigen import mass_orthonormalise
+from fem.shell_mesh import split_quads
 
 from .attachment import (
     AttachmentPoint,
@@ -82,7 +85,7 @@ class ResidualBasis:
     """
 
     def __init__(self, model, modes, T, points, solver="auto"):
-        self.model = model
+        self.model, self.T = model, T
         self.R = mass_orthonormalise(modes.rigid_body_shapes, model.M)
         first = float(modes.omega[0]) ** 2 if len(modes.omega) else 1.0
         self.attachment_modes = inertia_relief_attachment_modes(
@@ -92,6 +95,32 @@ class ResidualBasis:
         """(omega (n_res,), shapes (n_dof, n_res)) orthogonal to ``kept_shapes``."""
         return residual_flexibility_modes(self.model.K, self.model.M, kept_shapes,
                                           self.attachment_modes)
+
+    def extend(self, body, kept_shapes, damping):
+        """``body`` (its points those of this basis) with the residual modes appended.
+
+        Parameters
+        ----------
+        body : ReducedBody
+            Reduced to the modes ``kept_shapes``; its nodal shapes, if any, are extended too.
+        kept_shapes : (n_dof, n_kept) float
+        damping : callable
+            ``damping(omega) -> zeta``.
+        """
+        omega, shapes = self.modes(kept_shapes)
+        node_shapes = body.node_shapes
+        if node_shapes is not None:
+            node_shapes = np.concatenate([node_shapes, shapes.reshape(len(node_shapes), 6, -1)],
+                                         axis=2)
+        return dataclasses.replace(
+            body, node_shapes=node_shapes,
+            frequency_hz=np.concatenate([body.frequency_hz, omega / (2.0 * np.pi)]),
+            damping_ratio=np.concatenate([body.damping_ratio, damping(omega)]),
+            modal_mass=np.concatenate([body.modal_mass,
+                                       np.einsum("ij,ij->j", shapes, self.model.M @ shapes)]),
+            point_shapes=np.concatenate([body.point_shapes, attachment_shapes(self.T, shapes)],
+                                        axis=2),
+            labels=(*body.labels, *(f"residual flexibility {i + 1}" for i in range(len(omega)))))
 
 
 def residual_basis(model, modes, points, solver="auto"):
@@ -114,7 +143,7 @@ def reduce_body(model, modes, points, keep, damping, residual=None, node_shapes=
     damping : callable
         ``damping(omega) -> zeta``: (n,) rad/s to (n,) ratios.
     residual : ResidualBasis, optional
-        Adds the residual-flexibility modes of its load points.
+        Built for these ``points``; adds the residual-flexibility modes of its load points.
     node_shapes : bool
         Store the full nodal shapes and the drawing connectivity (for the viewer).
     source : dict, optional
@@ -128,12 +157,9 @@ def reduce_body(model, modes, points, keep, damping, residual=None, node_shapes=
     omega = modes.omega[keep]
     shapes = modes.shapes[:, keep]
     labels = [modes.labels[i] if modes.labels else f"mode {i + 1}" for i in keep]
-    if residual is not None:
-        omega_r, shapes_r = residual.modes(shapes)
-        omega = np.concatenate([omega, omega_r])
-        shapes = np.hstack([shapes, shapes_r])
-        labels += [f"residual flexibility {i + 1}" for i in range(len(omega_r))]
-    T = attachment_matrix(model, points)
+    if residual is not None and residual.T.shape[0] != 6 * len(points):
+        raise ValueError("the residual basis was built for other attachment points")
+    T = attachment_matrix(model, points) if residual is None else residual.T
     mass, centre, inertia = model.mass_properties()
     modal_mass = np.einsum("ij,ij->j", shapes, model.M @ shapes)
     extra = {}
@@ -142,13 +168,12 @@ def reduce_body(model, modes, points, keep, damping, residual=None, node_shapes=
         extra["nodes"] = np.asarray(mesh.nodes, float)
         extra["node_shapes"] = shapes.reshape(len(mesh.nodes), 6, -1)
         if hasattr(mesh, "quads"):
-            q = np.asarray(mesh.quads)
-            extra["triangles"] = np.vstack([np.asarray(mesh.triangles).reshape(-1, 3),
-                                            q[:, [0, 1, 2]], q[:, [0, 2, 3]]]).astype(np.int64)
+            extra["triangles"] = np.vstack([np.asarray(mesh.triangles, np.int64).reshape(-1, 3),
+                                            split_quads(mesh.quads)])
             extra["lines"] = np.asarray(mesh.beams, np.int64).reshape(-1, 2)
         else:
             extra["lines"] = np.asarray(mesh.elements, np.int64).reshape(-1, 2)
-    return ReducedBody(
+    body = ReducedBody(
         frequency_hz=omega / (2.0 * np.pi),
         damping_ratio=np.asarray(damping(omega), float),
         modal_mass=modal_mass,
@@ -163,3 +188,4 @@ def reduce_body(model, modes, points, keep, damping, residual=None, node_shapes=
         labels=tuple(labels),
         **extra,
     )
+    return body if residual is None else residual.extend(body, shapes, damping)

@@ -31,7 +31,7 @@ from fem.eigen import Modes
 from reduction.export import read_reduced, write_bytes_atomic, write_reduced
 
 from . import __version__
-from .config import config_to_dict
+from .config import config_path, config_to_dict
 from .model import build_model
 from .modes import ModalAnalysis, modal_analysis
 from .reduce import (
@@ -39,6 +39,7 @@ from .reduce import (
     fe_reduced_body,
     reduce_config,
     residual_count,
+    solve_config,
     warn_residual_in_band,
 )
 
@@ -72,19 +73,13 @@ def modes_key(config, n_modes):
     kind = body["model"]
     inputs = {k: body[k] for k in ("length", "model", "point_masses", kind)}
     if kind == "mesh" and body["mesh"]["file"]:
-        base = Path(config.source).parent if Path(config.source).is_file() else Path.cwd()
         try:
-            inputs["mesh_sha256"] = hashlib.sha256((base / body["mesh"]["file"]).read_bytes())\
-                .hexdigest()
+            inputs["mesh_sha256"] = hashlib.sha256(
+                config_path(config, body["mesh"]["file"]).read_bytes()).hexdigest()
         except OSError:
             pass  # build_model reports the missing file, naming the key
     return _sha256({"schema": SCHEMA, "version": __version__, "code": _code_digest(),
                     "carbody": inputs, "n_modes": int(n_modes)})
-
-
-def _n_solved(config):
-    """Elastic modes that the reduction solves for (as studies.reduce.reduce_config does)."""
-    return max(config.analysis.n_modes, config.carbody.reduction.n_modes, 1)
 
 
 def reduced_key(config):
@@ -97,8 +92,8 @@ def reduced_key(config):
     points = [[p.name, [float(v) for v in p.position], float(p.radius)]
               for p in attachment_points(config)]
     return _sha256({"schema": SCHEMA, "version": __version__,
-                    "modes": modes_key(config, _n_solved(config)), "reduction": reduction,
-                    "points": points})
+                    "modes": modes_key(config, solve_config(config).analysis.n_modes),
+                    "reduction": reduction, "points": points})
 
 
 # ---------------------------------------------------------------- modal analyses
@@ -235,7 +230,7 @@ def cached_reduced_body(config, cache_dir):
             warn_residual_in_band(body.frequency_hz[body.n_modes - residual_count(body):],
                                   config.response.band_hz)
         return dataclasses.replace(body, source={**body.source, "config": str(config.source)})
-    analysis = cached_modal_analysis(config, cache_dir, _n_solved(config))
+    analysis = cached_modal_analysis(config, cache_dir, solve_config(config).analysis.n_modes)
     body, _ = reduce_config(config, analysis=analysis)
     body = dataclasses.replace(body, source={**(body.source or {}), "cache_key": key})
     base.parent.mkdir(parents=True, exist_ok=True)

@@ -52,7 +52,8 @@ from .vehicle_config import (
 __all__ = [
     "BUILTIN_BODIES", "DEFAULT_CONFIG_PATH", "PROPERTY_KEYS", "AnalysisConfig", "BeamConfig",
     "CarbodyConfig", "Config", "ConfigError", "PointMass", "SectionStation", "builtin_config",
-    "check_vehicle", "config_to_dict", "default_config", "load_config", "parse_config",
+    "check_vehicle", "config_path", "config_to_dict", "default_config", "load_config",
+    "parse_config",
 ]
 
 DEFAULTS_DIR = Path(__file__).parent / "defaults"
@@ -404,6 +405,14 @@ def builtin_config(name: str) -> Config:
 def default_config() -> Config:
     """Return the built-in seed-001 body from the dataclass defaults (no file is read)."""
     return Config()
+
+
+def config_path(config: Config, name: str) -> Path:
+    """A file named in the config: relative to the config file's folder (or the working one)."""
+    if Path(name).is_absolute():
+        return Path(name)
+    base = Path(config.source).parent if Path(config.source).is_file() else Path.cwd()
+    return base / name
 
 
 def config_to_dict(config: Config) -> dict:

@@ -32,7 +32,14 @@ from reduction.reduce import reduce_body, residual_basis
 from .config import ConfigError
 from .io import write_json_atomic, write_text_atomic
 from .modes import modal_analysis
-from .reduce import attachment_points, damping_function, reduction_source, warn_residual_in_band
+from .reduce import (
+    attachment_points,
+    damping_function,
+    reduction_source,
+    solve_config,
+    warn_residual_in_band,
+    with_fe_carbody,
+)
 from .ride import frequency_grid, ride_study, track_input_psd
 from .vehicle_model import build_vehicle
 
@@ -128,12 +135,9 @@ def convergence_study(config, tolerance=0.01, mesh=True, analysis=None):
     if not 0.0 < tolerance < 1.0:
         raise ConfigError(f"tolerance: must be between 0 and 1, got {tolerance}")
     start = time.perf_counter()
-    r = config.carbody.reduction
-    n_max = r.n_modes
-    solve_config = dataclasses.replace(config, analysis=dataclasses.replace(
-        config.analysis, n_modes=max(config.analysis.n_modes, n_max, 1)))
-    if analysis is None or len(analysis.modes.omega) < min(n_max, 1):
-        analysis = modal_analysis(solve_config)
+    n_max = config.carbody.reduction.n_modes
+    if analysis is None or len(analysis.modes.omega) < n_max:
+        analysis = modal_analysis(solve_config(config))
     modes = analysis.modes
     n_max = min(n_max, len(modes.omega))
     points = attachment_points(config)
@@ -143,19 +147,15 @@ def convergence_study(config, tolerance=0.01, mesh=True, analysis=None):
         residual = residual_basis(analysis.model, modes, points)
     except ValueError as e:
         raise ConfigError(f"carbody.reduction: {e}") from e
-    fe_config = dataclasses.replace(config, vehicle=dataclasses.replace(
-        config.vehicle, carbody=dataclasses.replace(config.vehicle.carbody, modes="fe")))
+    fe_config = with_fe_carbody(config)
     full = reduce_body(analysis.model, modes, points, np.arange(n_max), damping, source=source)
 
     counts = np.arange(n_max + 1)
     plain, with_residual, residual_hz = [], [], []
     for n in _progress(counts, len(counts), "mode counts"):
-        keep = np.arange(n)
-        body = full if n == n_max else reduce_body(
-            analysis.model, modes, points, keep, damping, source=source)
+        body = full.subset(np.arange(n))
         plain.append(_ride(config, build_vehicle(fe_config, reduced=body)))
-        body_r = reduce_body(analysis.model, modes, points, keep, damping, residual=residual,
-                             source=source)
+        body_r = residual.extend(body, modes.shapes[:, :n], damping)
         residual_hz.append(body_r.frequency_hz[n:].tolist())
         with_residual.append(_ride(config, build_vehicle(fe_config, reduced=body_r)))
     contributions = _mode_contributions(config, build_vehicle(fe_config, reduced=full))

@@ -17,10 +17,11 @@ from reduction.basis import modal_damping, select_modes
 from reduction.export import ReducedFileError, read_reduced
 from reduction.reduce import floor_line_points, reduce_body, residual_basis
 
-from .config import ConfigError, config_to_dict
+from .config import ConfigError, config_path, config_to_dict
 
 __all__ = ["attachment_points", "damping_function", "fe_reduced_body", "kept_modes",
-           "reduce_config", "reduction_source", "format_reduction_table"]
+           "reduce_config", "reduction_file", "reduction_source", "solve_config",
+           "with_fe_carbody", "format_reduction_table"]
 
 log = logging.getLogger(__name__)
 
@@ -80,6 +81,23 @@ def kept_modes(config, modes):
     return keep
 
 
+def solve_config(config):
+    """The config whose solve holds every mode the reduction may keep.
+
+    ``analysis.n_modes`` raised to ``carbody.reduction.n_modes`` (at least 1).
+    """
+    n_modes = max(config.analysis.n_modes, config.carbody.reduction.n_modes, 1)
+    return dataclasses.replace(config, analysis=dataclasses.replace(config.analysis,
+                                                                    n_modes=n_modes))
+
+
+def with_fe_carbody(config):
+    """The config with ``vehicle.carbody.modes: fe`` (the FE body drives the vehicle)."""
+    carbody = dataclasses.replace(config.vehicle.carbody, modes="fe")
+    return dataclasses.replace(config, vehicle=dataclasses.replace(config.vehicle,
+                                                                   carbody=carbody))
+
+
 def reduction_source(config, model):
     """Provenance written to the manifest: model kind, size, length and the carbody's hash."""
     carbody = config_to_dict(config)["carbody"]
@@ -109,9 +127,7 @@ def reduce_config(config, analysis=None, device_x=None):
 
     r = config.carbody.reduction
     if analysis is None:
-        n_solve = max(config.analysis.n_modes, r.n_modes)
-        analysis = modal_analysis(dataclasses.replace(
-            config, analysis=dataclasses.replace(config.analysis, n_modes=max(n_solve, 1))))
+        analysis = modal_analysis(solve_config(config))
     points = attachment_points(config, device_x)
     try:
         residual = residual_basis(analysis.model, analysis.modes, points) \
@@ -144,10 +160,16 @@ def warn_residual_in_band(frequency_hz, band_hz):
                     max(inside), band_hz[1])
 
 
+def reduction_file(config):
+    """``carbody.reduction.file`` resolved against the config's folder, or None."""
+    name = config.carbody.reduction.file
+    return config_path(config, name) if name else None
+
+
 def fe_reduced_body(config, device_x=None):
     """The reduced body that ``vehicle.carbody.modes: fe`` uses: read from the file or solved."""
-    path = config.carbody.reduction.file
-    if path:
+    path = reduction_file(config)
+    if path is not None:
         try:
             return read_reduced(path)
         except ReducedFileError as e:

@@ -8,7 +8,6 @@ CSV files, PNG figures, the HTML mode viewer and the config used. Without CONFIG
 built-in shell vehicle of seed 000 (studies/defaults/seed000_shell.yaml) runs.
 """
 
-import dataclasses
 import logging
 import time
 from pathlib import Path
@@ -17,7 +16,7 @@ from .config import ConfigError, builtin_config, config_to_dict, load_config
 from .convergence import convergence_study
 from .devices import DEVICES, device_ride
 from .modes import modal_analysis, modes_summary
-from .reduce import reduce_config
+from .reduce import reduce_config, solve_config, with_fe_carbody
 
 __all__ = ["DEFAULT_RUN_CONFIG", "run_study", "run_command"]
 
@@ -88,17 +87,13 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True):
     if not config.vehicle.devices:
         devices = [d for d in devices if d not in ("PT", "PIB", "SAT", "SAIB")]
         devices = ["configured", *(d for d in devices if d != "configured")]
-    config = dataclasses.replace(config, vehicle=dataclasses.replace(
-        config.vehicle, carbody=dataclasses.replace(config.vehicle.carbody, modes="fe")))
-    n_solve = max(config.analysis.n_modes, config.carbody.reduction.n_modes, 1)
-    solve_config = dataclasses.replace(config, analysis=dataclasses.replace(
-        config.analysis, n_modes=n_solve))
+    config = with_fe_carbody(config)
     steps = _Steps(["FE modes", "equivalent beam", "reduction", *devices, "convergence",
                     "report"])
     start = time.perf_counter()
     results = {"config": config, "out": out}
     with steps("FE modes"):
-        analysis = modal_analysis(solve_config)
+        analysis = modal_analysis(solve_config(config))
         results["analysis"] = analysis
         results["modes"] = modes_summary(analysis)
     with steps("equivalent beam"):

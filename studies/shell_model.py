@@ -4,7 +4,7 @@ import numpy as np
 
 from fem.properties import ShellSection, box_frame_section, plate_section
 
-from .config import ConfigError
+from .config import ConfigError, config_path
 from .shell_config import PANEL_GROUPS
 
 __all__ = ["shell_sections", "build_shell_model", "build_mesh_model"]
@@ -115,8 +115,6 @@ def build_mesh_model(config):
     -------
     fem.shell.ShellModel
     """
-    from pathlib import Path
-
     from fem.mesh_import import read_surface_mesh
     from fem.shell import shell_model
     from fem.shell_mesh import remove_unused_nodes
@@ -124,8 +122,7 @@ def build_mesh_model(config):
     mc = config.carbody.mesh
     if not mc.file:
         raise ConfigError("carbody.mesh.file: required for carbody.model: mesh, got ''")
-    base = Path(config.source).parent if Path(config.source).is_file() else Path.cwd()
-    path = (base / mc.file) if not Path(mc.file).is_absolute() else Path(mc.file)
+    path = config_path(config, mc.file)
     try:
         mesh = read_surface_mesh(path, merge_vertices=mc.merge_vertices)
     except ValueError as e:

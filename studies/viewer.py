@@ -163,14 +163,14 @@ def mode_set_from_reduced(body, section, source="reduced body"):
     studies.cli.UserError
         No node shapes, or nothing to draw them on.
     """
-    nodes, shapes = getattr(body, "nodes", None), getattr(body, "node_shapes", None)
+    nodes, shapes = body.nodes, body.node_shapes
     if nodes is None or shapes is None:
         raise _user_error(f"{source}: the reduced-body file has no nodes/node_shapes to draw")
     nodes, shapes = np.asarray(nodes, float), np.asarray(shapes, float)
     frequency_hz = np.asarray(body.frequency_hz, float)
-    labels = tuple(getattr(body, "labels", None) or ("",) * len(frequency_hz))
-    triangles = _connectivity(getattr(body, "triangles", None), 3)
-    lines = _connectivity(getattr(body, "lines", None), 2)
+    labels = tuple(body.labels or ("",) * len(frequency_hz))
+    triangles = _connectivity(body.triangles, 3)
+    lines = _connectivity(body.lines, 2)
     expected = (len(nodes), 6, len(frequency_hz))
     if shapes.shape != expected or len(labels) != len(frequency_hz):
         raise _user_error(f"{source}: node_shapes has shape {shapes.shape}, expected "
@@ -195,18 +195,15 @@ def _collinear(nodes):
 
 
 def _reduction_file(config):
-    """The configured reduction file if it exists (relative to the config's folder too)."""
-    name = getattr(getattr(config.carbody, "reduction", None), "file", None)
-    if not name:
+    """The configured reduction file if it exists yet (else the modes are solved)."""
+    from .reduce import reduction_file
+
+    path = reduction_file(config)
+    if path is None:
         return None
-    candidates = [Path(name)]
-    if not Path(name).is_absolute() and Path(str(config.source)).is_file():
-        candidates.append(Path(str(config.source)).parent / name)
-    for path in candidates:
-        for suffix in ("", ".yaml", ".npz"):
-            if (path.parent / (path.name + suffix)).is_file():
-                return path
-    log.info("carbody.reduction.file %s does not exist yet: solving the modes", name)
+    if any((path.parent / (path.name + suffix)).is_file() for suffix in ("", ".yaml", ".npz")):
+        return path
+    log.info("carbody.reduction.file %s does not exist yet: solving the modes", path)
     return None
 
 
@@ -229,7 +226,7 @@ def load_mode_set(config):
             body = read_reduced(path)
         except ReducedFileError as e:
             raise _user_error(f"carbody.reduction.file: {e}") from e
-        if getattr(body, "node_shapes", None) is not None:
+        if body.node_shapes is not None:
             return mode_set_from_reduced(body, _section(config), f"{path.name} (reduced)")
         log.warning("%s has no node shapes: solving the modes instead", path)
     from .modes import modal_analysis

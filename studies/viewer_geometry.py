@@ -18,6 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fem.shell_mesh import split_quads
+
 __all__ = [
     "VIRIDIS",
     "Surface",
@@ -58,23 +60,6 @@ class Surface:
     triangles: np.ndarray
     node_of_vertex: np.ndarray
     offsets: np.ndarray
-
-
-def split_quads(quads):
-    """Split quadrilaterals into two triangles each, along the 0-2 diagonal.
-
-    Parameters
-    ----------
-    quads : (n_quads, 4) int
-        Corner node indices in cyclic order.
-
-    Returns
-    -------
-    (2 n_quads, 3) int
-        Triangles ``(0, 1, 2)`` and ``(0, 2, 3)`` of each quad, in the quads' orientation.
-    """
-    quads = np.asarray(quads, dtype=np.int64).reshape(-1, 4)
-    return quads[:, [0, 1, 2, 0, 2, 3]].reshape(-1, 3)
 
 
 def shell_surface(nodes, quads=None, triangles=None):

@@ -261,8 +261,6 @@ def test_the_configured_reduction_file_replaces_the_solve(tmp_path, beam_modes):
     from reduction.export import write_reduced
 
     config = load_config(None)
-    if "file" not in {f.name for f in dataclasses.fields(config.carbody.reduction)}:
-        pytest.skip("carbody.reduction has no 'file' key yet")
     shapes = beam_modes.node_shapes[:, :, :2] * 2.0       # a file that a solve cannot give
     body = dataclasses.replace(reduced_body(beam_modes, 2), frequency_hz=np.array([1.0, 2.0]),
                                node_shapes=shapes, lines=beam_modes.lines,
