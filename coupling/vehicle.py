@@ -57,12 +57,16 @@ class VehicleMatrices:
 
     def carbody_row(self, x):
         """(len(x), n_q) vertical displacement of carbody points per coordinate."""
-        body = self.vehicle.carbody
         x = np.atleast_1d(np.asarray(x, float))
+        return self._carbody_rows(x, self.vehicle.carbody.shapes_at(x))
+
+    def _carbody_rows(self, x, shapes):
+        """Rows of points at ``x`` (n,) whose mode-shape values are ``shapes`` (n_modes, n)."""
+        body = self.vehicle.carbody
         T = np.zeros((len(x), self.n_q))
         T[:, 0] = 1.0
         T[:, 1] = body.x_centre - x
-        T[:, 2 : 2 + body.n_modes] = body.shapes_at(x).T
+        T[:, 2 : 2 + body.n_modes] = np.asarray(shapes, float).reshape(body.n_modes, len(x)).T
         return T
 
     def seat_rows(self, kind, i, x):
@@ -76,15 +80,10 @@ class VehicleMatrices:
         split : bool
             See :class:`coupling.parameters.Seat`.
         """
-        body = self.vehicle.carbody
-        seat = body.seats.get((kind, i))
+        seat = self.vehicle.carbody.seats.get((kind, i))
         if seat is None:
             return np.ones(1), self.carbody_row(x), False
-        T = np.zeros((len(seat.x), self.n_q))
-        T[:, 0] = 1.0
-        T[:, 1] = body.x_centre - np.asarray(seat.x, float)
-        T[:, 2 : 2 + body.n_modes] = np.asarray(seat.shapes, float).reshape(
-            body.n_modes, len(seat.x)).T
+        T = self._carbody_rows(np.asarray(seat.x, float), seat.shapes)
         return np.asarray(seat.weights, float), T, seat.split
 
     def seat_row(self, kind, i, x):

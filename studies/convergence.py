@@ -24,12 +24,13 @@ from pathlib import Path
 import numpy as np
 
 from coupling.pseudo_excitation import pseudo_excitation_psd
-from coupling.state_space import acceleration, modal_acceleration, vehicle_state_space
+from coupling.state_space import modal_acceleration, vehicle_state_space
 from coupling.track import track_spectrum
 from coupling.vehicle import vehicle_matrices
 from reduction.reduce import reduce_body, residual_basis
 
 from .config import ConfigError
+from .devices import device_ride
 from .io import write_json_atomic, write_text_atomic
 from .modes import modal_analysis
 from .reduce import (
@@ -40,7 +41,7 @@ from .reduce import (
     warn_residual_in_band,
     with_fe_carbody,
 )
-from .ride import frequency_grid, ride_study, track_input_psd
+from .ride import frequency_grid, track_input_psd
 from .vehicle_model import build_vehicle
 
 __all__ = ["SCHEMA", "convergence_study", "converged_count", "mesh_convergence",
@@ -80,15 +81,10 @@ def converged_count(counts, values, tolerance):
     return int(counts[0] if outside.size == 0 else counts[min(outside[-1] + 1, len(counts) - 1)])
 
 
-def _ride(config, vehicle):
+def _ride(fe_config, body):
     """(rms (n_s, n_p), sperling (n_s, n_p)) at the centre and over each bogie."""
-    length = config.carbody.length
-    where = [0.5 * length, *(b.x for b in vehicle.bogies)]
-    system = vehicle_state_space(vehicle_matrices(vehicle), [acceleration(x) for x in where])
-    r = config.response
-    result = ride_study(system, vehicle.wheelset_x, track_spectrum(config.track.spectrum),
-                        config.track.speeds_kmh, r.band_hz, r.lines, r.convention)
-    return result.rms, result.sperling
+    ride = device_ride(fe_config, "configured", reduced=body)
+    return np.array(ride["rms_mps2"]), np.array(ride["sperling"])
 
 
 def _mode_contributions(config, vehicle):
@@ -154,10 +150,10 @@ def convergence_study(config, tolerance=0.01, mesh=True, analysis=None):
     plain, with_residual, residual_hz = [], [], []
     for n in _progress(counts, len(counts), "mode counts"):
         body = full.subset(np.arange(n))
-        plain.append(_ride(config, build_vehicle(fe_config, reduced=body)))
+        plain.append(_ride(fe_config, body))
         body_r = residual.extend(body, modes.shapes[:, :n], damping)
         residual_hz.append(body_r.frequency_hz[n:].tolist())
-        with_residual.append(_ride(config, build_vehicle(fe_config, reduced=body_r)))
+        with_residual.append(_ride(fe_config, body_r))
     contributions = _mode_contributions(config, build_vehicle(fe_config, reduced=full))
     warn_residual_in_band(residual_hz[-1], config.response.band_hz)
 

@@ -47,7 +47,7 @@ from .papers import (
     lqr_device_gain,
 )
 from .ride import frequency_grid, ride_study
-from .vehicle_model import build_vehicle
+from .vehicle_model import build_vehicle, configured_devices
 
 __all__ = ["DEVICES", "device_ride", "device_systems"]
 
@@ -95,7 +95,7 @@ def device_systems(config, name, reduced=None, speeds_kmh=None):
     if name not in VARIANTS:
         raise ConfigError(f"device: must be one of {', '.join(VARIANTS)}, got {name!r}")
     speeds = list(speeds_kmh or config.track.speeds_kmh)
-    configured = list(build_vehicle(config, reduced=reduced).devices)
+    configured = list(configured_devices(config))
     if name in ("PT", "PIB", "SAT", "SAIB") and not configured:
         raise ConfigError(f"device {name}: the vehicle has no underframe device "
                           "(vehicle.devices) to vary")

@@ -10,7 +10,6 @@ import csv
 import io
 from pathlib import Path
 
-import numpy as np
 import yaml
 
 from reduction.export import write_reduced
@@ -215,23 +214,10 @@ def write_report(results, out, config_dict):
     files.append(out / "modes.html")
     summary = {k: results[k] for k in ("modes", "comparison", "devices", "convergence")}
     summary["seconds"] = results["seconds"]
-    write_json_atomic(out / "results.json", _plain(summary))
+    write_json_atomic(out / "results.json", summary)
     files.append(out / "results.json")
     text("report.md", _markdown(results, files + [out / "report.md"]))
     return files
-
-
-def _plain(value):
-    """JSON-ready copy: numpy scalars and arrays to Python."""
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
 
 
 def summary_lines(results):

@@ -133,14 +133,15 @@ def ride_study(system, wheelset_x, spectrum, speeds_kmh, band_hz=(0.3, 100.0), l
     )
 
 
-def comfort_summary(config, vehicle=None):
+def comfort_summary(config):
     """RMS, Sperling and EN 12299 comfort at the body centre and over each bogie, per speed.
+
+    The configured vehicle (studies.devices, variant ``configured``); with
+    ``vehicle.carbody.modes: fe`` the FE body is reduced (or read) once.
 
     Parameters
     ----------
     config : studies.config.Config
-    vehicle : coupling.parameters.Vehicle, optional
-        Default: the config's (studies.vehicle_model.build_vehicle).
 
     Returns
     -------
@@ -148,29 +149,18 @@ def comfort_summary(config, vehicle=None):
         JSON-ready: ``speeds_kmh``, ``points`` (names and x), ``rms_mps2``, ``sperling``,
         ``comfort_nmv`` (speed x point), the carbody's modes.
     """
-    from coupling.state_space import acceleration, vehicle_state_space
-    from coupling.track import track_spectrum
-    from coupling.vehicle import vehicle_matrices
-
+    from .devices import device_ride
+    from .reduce import fe_reduced_body
     from .vehicle_model import build_vehicle
 
-    vehicle = vehicle or build_vehicle(config)
-    length = config.carbody.length
-    points = [("centre", 0.5 * length)] + [(f"over bogie {j + 1}", b.x)
-                                           for j, b in enumerate(vehicle.bogies)]
-    system = vehicle_state_space(vehicle_matrices(vehicle), [acceleration(x) for _, x in points])
-    r = config.response
-    result = ride_study(system, vehicle.wheelset_x, track_spectrum(config.track.spectrum),
-                        config.track.speeds_kmh, r.band_hz, r.lines, r.convention)
-    body = vehicle.carbody
+    reduced = fe_reduced_body(config) if config.vehicle.carbody.modes == "fe" else None
+    body = build_vehicle(config, reduced=reduced).carbody
+    ride = device_ride(config, "configured", reduced=reduced)
     return {
         "schema": "carbody.ride/1", "source": str(config.source),
-        "carbody_modes": config.vehicle.carbody.modes, "convention": r.convention,
+        "carbody_modes": config.vehicle.carbody.modes, "convention": config.response.convention,
         "spectrum": config.track.spectrum,
-        "speeds_kmh": result.speeds_kmh.tolist(),
-        "points": [{"name": n, "x": float(x)} for n, x in points],
-        "rms_mps2": result.rms.tolist(), "sperling": result.sperling.tolist(),
-        "comfort_nmv": result.comfort.tolist(),
+        **{k: ride[k] for k in ("speeds_kmh", "points", "rms_mps2", "sperling", "comfort_nmv")},
         "modes": [{"frequency_hz": float(w / (2 * np.pi)), "damping_ratio": float(z),
                    "label": str(label)} for w, z, label in
                   zip(body.omega, body.damping_ratios, body.labels or [""] * body.n_modes,

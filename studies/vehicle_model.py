@@ -5,7 +5,13 @@ from coupling.reduced_carbody import reduced_modal_carbody
 
 from .config import ConfigError, check_vehicle
 
-__all__ = ["build_vehicle"]
+__all__ = ["build_vehicle", "configured_devices"]
+
+
+def configured_devices(config):
+    """The underframe devices of ``vehicle.devices``, front first."""
+    return tuple(Device(x=d.x, mass=d.mass, stiffness=d.stiffness, damping=d.damping,
+                        inertance=d.inertance, name=d.name) for d in config.vehicle.devices)
 
 
 def build_vehicle(config, devices=None, reduced=None):
@@ -43,11 +49,7 @@ def build_vehicle(config, devices=None, reduced=None):
     pitch = vc.carbody.pitch_inertia or mass * body.length**2 / 12.0
     n_modes = 0 if vc.carbody.modes == "rigid" else vc.carbody.n_modes
     if devices is None:
-        devices = tuple(
-            Device(x=d.x, mass=d.mass, stiffness=d.stiffness, damping=d.damping,
-                   inertance=d.inertance, name=d.name)
-            for d in vc.devices
-        )
+        devices = configured_devices(config)
     bogie_x = vc.bogies.positions(body.length)
     try:
         if vc.carbody.modes == "fe":

@@ -63,7 +63,9 @@ def test_the_first_vertical_bending_mode_dominates_the_centre(study):
 
 
 def test_residual_modes_bring_the_rigid_count_closer(study):
-    # with no elastic mode kept, the static correction already carries the body's flexibility
+    # with no elastic mode kept, the static correction already carries the body's flexibility:
+    # reference the 8-mode result; measured on the default beam 47 % -> 6.5 % (docs/
+    # reduction.md); the bar asks for at least half of the error removed at every speed
     plain = np.array(study["rms_centre_mps2"])
     residual = np.array(study["rms_centre_mps2_residual"])
     assert np.all(np.abs(residual[0] / plain[-1] - 1) < 0.5 * np.abs(plain[0] / plain[-1] - 1))
@@ -146,6 +148,8 @@ def test_shell_mesh_study_refines_from_the_configured_size():
     np.testing.assert_allclose(mesh["values"], [0.5, 0.5 / 2**0.5, 0.25])
     table = np.array(mesh["frequencies_hz"])
     assert table.shape == (3, 3) and np.all(np.isfinite(table))
-    # refinement softens a displacement-based model: frequencies do not rise (Rayleigh-Ritz)
-    # beyond the noise of matching modes by label; the changes are small at these sizes
-    assert np.all(np.abs(table[2] / table[0] - 1) < 0.1)
+    # theory for these bilinear shells: frequency error O(h^2) (NAFEMS FV12 gives 1.97-2.00,
+    # tests/test_shell_quad.py); this tube's breathing modes converge at least that fast (3.0,
+    # 3.1, 2.9 measured at 0.5 / 0.354 / 0.25 m, still pre-asymptotic), so the bar is the
+    # theoretical 2 less 0.5 for the pre-asymptotic scatter
+    assert all(p is not None and p > 1.5 for p in mesh["observed_order"])

@@ -3,9 +3,15 @@
 import numpy as np
 import pytest
 
+from coupling.parameters import Device
+from coupling.pseudo_excitation import transmissibility
+from coupling.state_space import displacement, vehicle_state_space
+from coupling.vehicle import vehicle_matrices
 from studies.config import ConfigError, builtin_config, parse_config
 from studies.devices import device_ride
-from studies.papers import wang2022
+from studies.papers import PT_DEVICE, wang2022
+from studies.ride import frequency_grid
+from studies.vehicle_model import build_vehicle
 
 
 @pytest.fixture(scope="module")
@@ -45,9 +51,19 @@ def test_spectra_integrate_to_the_rms():
     for k, psd in enumerate(r["psd_centre"]):  # per Hz: sum S df = RMS^2 (Parseval)
         np.testing.assert_allclose(np.sqrt(np.sum(psd) * df), r["rms_mps2"][k][0], rtol=1e-12)
     assert r["transmissibility_kmh"] == 350.0
-    t = np.array(r["transmissibility_centre"])
-    # below the body bounce (about 1 Hz) the body follows the track: between 1 and its peak
-    assert 1.0 < t[0] < t.max() and np.all(np.isfinite(t))
+    # independent computation: the transmissibility of a displacement output at the centre
+    # (the report divides the acceleration response by omega^2 instead); rtol: roundoff of
+    # the two routes through the eigen solution; atol: at the wheelbase-filter notches both
+    # cancel to roundoff of the peak
+    pib = build_vehicle(config).devices[0]
+    pt = Device(x=pib.x, mass=pib.mass, name="PT", **PT_DEVICE)
+    vehicle = build_vehicle(config, devices=[pt])
+    system = vehicle_state_space(vehicle_matrices(vehicle), [displacement(12.25)])
+    omega, _ = frequency_grid(config.response.band_hz, config.response.lines)
+    x = vehicle.wheelset_x
+    expected = transmissibility(system, omega, (x - x[0]) / (350.0 / 3.6), 0)
+    np.testing.assert_allclose(r["transmissibility_centre"], expected, rtol=1e-8,
+                               atol=1e-12 * expected.max())
 
 
 def test_bad_variants_are_config_errors():

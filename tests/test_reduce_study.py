@@ -7,6 +7,7 @@ import yaml
 from reduction.export import read_reduced
 from studies.cli import main
 from studies.config import ConfigError, parse_config
+from studies.devices import device_ride
 from studies.reduce import attachment_points, reduce_config
 from studies.vehicle_model import build_vehicle
 
@@ -116,6 +117,10 @@ def test_ride_command_runs_the_chain_from_a_reduced_file(tmp_path, capsys):
     assert main(["ride", str(write(tmp_path, data, "fe.yaml")), "--json", str(out)]) == 0
     summary = json.loads(out.read_text())
     assert summary["carbody_modes"] == "fe" and len(summary["modes"]) == 14
-    rms = np.array(summary["rms_mps2"])
-    assert rms.shape == (4, 3) and np.all((rms > 0.05) & (rms < 2.0))  # m/s^2, FRA class 6
+    # reference: the same vehicle on a fresh solve and reduction, no file in between (the
+    # file stores the arrays bit for bit, so only the order of the arithmetic may differ)
+    body, _ = reduce_config(parse_config(BEAM))
+    direct = device_ride(parse_config(BEAM), "configured", reduced=body)
+    np.testing.assert_allclose(summary["rms_mps2"], direct["rms_mps2"], rtol=1e-12)
+    np.testing.assert_allclose(summary["sperling"], direct["sperling"], rtol=1e-12)
     assert "Sperling" in capsys.readouterr().out
