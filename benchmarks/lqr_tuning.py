@@ -2,14 +2,15 @@
 
 Usage::
 
-    python benchmarks/lqr_tuning.py [--no-swarm] [--speeds 200 350]
+    python benchmarks/lqr_tuning.py [--no-swarm] [--speeds 200 350] [--objective eq37]
 
 Prints vehicle | speed | evaluations | LQR designs | seconds | eq. (37) objective with the
 paper's weights -> tuned, for SAIB on Wang et al. 2022's beam vehicle (the settings of
 tests/test_tuning.py: correct form, input weight 1e-12 1/N^2) and on the default FE shell
-vehicle (``wang2022_shell``, studies.devices' settings, a reduced search budget), then the time
-of one LQR design on each plant and the swarm of Wang et al. 2022 (80 x 300, seed 0) on the
-beam vehicle, whose best objectives are tests/test_tuning.py's regression values.
+vehicle (``wang2022_shell``, studies.devices' settings, the search budget of its ``tuning``
+section, as ``carbody run`` uses it; ``--objective rms_centre`` is what the run tunes for),
+then the time of one LQR design on each plant and the swarm of Wang et al. 2022 (80 x 300,
+seed 0) on the beam vehicle, whose best objectives are tests/test_tuning.py's regression values.
 Target (2 cores): <= 10 s per speed on the FE body.
 """
 
@@ -23,10 +24,11 @@ from coupling.vehicle import vehicle_matrices
 from studies.config import builtin_config
 from studies.devices import paper_weights
 from studies.reduce import fe_reduced_body
+from studies.tune import lqr_options
 from studies.tuning import lqr_tuning_plant, tune_device_weights, tune_lqr
 from studies.vehicle_model import build_vehicle
 
-FE_OPTIONS = dict(n_start=8, max_evaluations=25, xatol=0.1, fatol=1e-3)
+FE_OPTIONS = lqr_options(builtin_config("wang2022_shell").tuning)  # carbody run's budget
 
 
 def lqr_seconds(plant, weights, input_weight, repeat=3):
@@ -42,6 +44,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--no-swarm", action="store_true", help="skip the 80 x 300 swarm")
     parser.add_argument("--speeds", type=float, nargs="+", default=[200.0, 350.0])
+    parser.add_argument("--objective", default="eq37",
+                        choices=["eq37", "rms_centre", "sperling_centre", "sperling_worst"])
     args = parser.parse_args()
     rows = []
     beam, shell = builtin_config("wang2022"), builtin_config("wang2022_shell")
@@ -50,14 +54,15 @@ def main():
              ("FE shell, 80 modes", shell, reduced, {}, FE_OPTIONS)]
     for name, config, body, design, options in cases:
         start = time.perf_counter()
-        out = tune_lqr(config, "SAIB", body, args.speeds, **design, **options)
+        out = tune_lqr(config, "SAIB", body, args.speeds, objective=args.objective, **design,
+                       **options)
         elapsed = (time.perf_counter() - start) / len(args.speeds)
         for k, kmh in enumerate(args.speeds):
             paper, tuned = out["objective"]["paper"][k], out["objective"]["tuned"][k]
             rows.append((name, kmh, out["evaluations"][k], out["designs"][k], elapsed,
                          f"{paper:.4f} -> {tuned:.4f}", out["weights"][f"{kmh:g}"]))
     print(f"{'vehicle':<20}{'km/h':>6}{'evals':>7}{'LQRs':>6}{'s/speed':>9}  "
-          f"{'objective paper -> tuned':<26}weights (q1, q2, q3)")
+          f"{args.objective + ' paper -> tuned':<26}weights (q1, q2, q3)")
     for name, kmh, n, d, s, obj, w in rows:
         print(f"{name:<20}{kmh:>6g}{n:>7}{d:>6}{s:>9.2f}  {obj:<26}"
               + ", ".join(f"{q:.3g}" for q in w))

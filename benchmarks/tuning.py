@@ -2,7 +2,7 @@
 
 Usage::
 
-    python benchmarks/tuning.py [--kinds rms_centre sperling_worst ...]
+    python benchmarks/tuning.py [--kinds rms_centre sperling_worst ...] [--run]
 
 Wang et al. 2022's vehicle (beam carbody, 2 modes) and the built-in shell vehicle
 (``wang2022_shell``, 80 FE modes; the FE solve and reduction are done first and not timed), on
@@ -11,6 +11,11 @@ outputs: vertical acceleration at the body centre and over both bogies. Each cas
 from the vehicle to the tuned design: one open-loop solve (coupling.device_tuning
 .device_response) and the search (tune_passive). Target (2 cores): <= 20 s per passive device
 on the shell vehicle.
+
+``--run`` then times the whole ``carbody run`` on the built-in shell vehicle (FE modes, the
+designs tuned for it, all five variants at six speeds with the semi-active forces realised,
+convergence, report) step by step. Target (2 cores, the README's plain ``pip install``):
+<= 5 min.
 """
 
 import argparse
@@ -37,6 +42,25 @@ from studies.ride import frequency_grid, track_input_psd  # noqa: E402
 SPEEDS_KMH = np.linspace(200.0, 350.0, 6)
 BOUNDS = {"stiffness": (1e4, 1e7), "damping": (1e2, 1e6), "inertance": (10.0, 1e5)}
 TARGET_S = 20.0
+RUN_TARGET_S = 300.0
+
+
+def time_run():
+    """Step times of ``carbody run`` on the built-in shell vehicle, in a scratch folder."""
+    import tempfile
+
+    from studies.config import builtin_config
+    from studies.run import DEFAULT_RUN_CONFIG, run_study
+
+    with tempfile.TemporaryDirectory() as out:
+        results = run_study(builtin_config(DEFAULT_RUN_CONFIG), out)
+    seconds = results["seconds"]
+    print(f"\ncarbody run, built-in {DEFAULT_RUN_CONFIG}: step | seconds")
+    for step, value in seconds.items():
+        print(f"{step:<16} | {value:8.1f}")
+    total = seconds["total"]
+    print(f"whole run {total:.0f} s, target <= {RUN_TARGET_S:g} s: "
+          f"{'met' if total <= RUN_TARGET_S else 'MISSED'}")
 
 
 def shell_vehicle():
@@ -71,6 +95,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--kinds", nargs="+", default=list(OBJECTIVE_KINDS),
                         choices=OBJECTIVE_KINDS)
+    parser.add_argument("--run", action="store_true", help="also time the whole carbody run")
     args = parser.parse_args()
     start = time.perf_counter()
     shell = shell_vehicle()
@@ -97,6 +122,8 @@ def main():
           f"b = {PIB.inertance:g} kg")
     print(f"shell vehicle, slowest tuning {worst:.1f} s, target <= {TARGET_S:g} s: "
           f"{'met' if worst <= TARGET_S else 'MISSED'}")
+    if args.run:
+        time_run()
 
 
 if __name__ == "__main__":

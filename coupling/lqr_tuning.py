@@ -161,7 +161,7 @@ class LqrWeightsResult:
     weights : (3,) float or None
         Best (q1, q2, q3) found; None if every design was refused.
     objective : float
-        Eq. (37) there (``inf`` if none).
+        The score there, eq. (37) by default (``inf`` if none).
     start_weights : (3,) float or None
         The given starting weights (the paper's), if any.
     start_objective : float or None
@@ -211,8 +211,8 @@ def _to_weights(z, bounds=WEIGHT_BOUNDS):
 
 def tune_lqr_weights(plant, responses, track_psds, form="correct", input_weight=0.0,
                      start_weights=None, n_start=32, seed=0, step=1.0, xatol=0.02,
-                     fatol=1e-5, max_evaluations=120, bounds=WEIGHT_BOUNDS):
-    """Minimise Wang et al. 2022's eq. (37) over (q1, q2, q3) at each speed.
+                     fatol=1e-5, max_evaluations=120, bounds=WEIGHT_BOUNDS, score=None):
+    """Minimise Wang et al. 2022's eq. (37), or another ride score, over (q1, q2, q3) per speed.
 
     Parameters
     ----------
@@ -241,6 +241,11 @@ def tune_lqr_weights(plant, responses, track_psds, form="correct", input_weight=
     bounds : (2,) float
         Every weight searched in ``[low, high]``, 0 < low < high (default Wang et al. 2022's
         [1e-6, 1e6]).
+    score : callable, optional
+        ``score(omega, outputs, track_psd) -> float`` of the closed loop at one speed, lower
+        is better: ``outputs`` ``(n_f, n_y)`` complex per m of track amplitude, ``track_psd``
+        ``(n_f,)`` m^2/(rad/s). Default eq. (37), the sum of the RMS of outputs 0-2 over their
+        passive (no force) RMS.
 
     Returns
     -------
@@ -275,7 +280,10 @@ def tune_lqr_weights(plant, responses, track_psds, form="correct", input_weight=
             if isinstance(gain, ControlError):
                 refusal[0] = str(gain)
                 return np.inf
-            return float(np.sum(_rms(response, response.closed_loop(gain), psd) / passive))
+            outputs = response.closed_loop(gain)
+            if score is not None:
+                return float(score(response.omega, outputs, psd))
+            return float(np.sum(_rms(response, outputs, psd) / passive))
 
         start, start_value, start_error = None, None, None
         candidates = list(points)

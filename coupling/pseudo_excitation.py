@@ -15,10 +15,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .spectral import line_widths
+
 __all__ = [
     "FeedbackResponse",
     "feedback_response",
     "frequency_response",
+    "output_covariance",
     "pseudo_excitation_psd",
     "transmissibility",
 ]
@@ -94,6 +97,12 @@ def pseudo_excitation_psd(system, omega, track_psd, delays, method="auto"):
     (n_f, n_y) float
         Output PSDs in (output unit)^2/(rad/s).
     """
+    track_psd = _check_track_psd(omega, track_psd)
+    H = frequency_response(system, omega, delays, method)
+    return np.abs(H) ** 2 * track_psd[:, None]
+
+
+def _check_track_psd(omega, track_psd):
     track_psd = np.asarray(track_psd, float)
     if track_psd.shape != np.shape(np.atleast_1d(omega)):
         raise ValueError(
@@ -101,8 +110,38 @@ def pseudo_excitation_psd(system, omega, track_psd, delays, method="auto"):
         )
     if np.any(track_psd < 0.0):
         raise ValueError("track_psd: a power spectral density cannot be negative")
+    return track_psd
+
+
+def output_covariance(system, omega, track_psd, delays, rows=None, method="auto"):
+    r"""Covariance :math:`E[y_i y_j]` of outputs on a random track, within the band of omega.
+
+    .. math:: E[y_i y_j] = \sum_k \Delta\omega_k\,\mathrm{Re}(H_i H_j^*)(\omega_k)\,S(\omega_k)
+
+    the one-sided cross-spectral density integrated by the line widths of
+    :func:`coupling.spectral.line_widths` (its diagonal is the mean square of
+    :func:`pseudo_excitation_psd`). E.g. the mean power of an actuator, ``E[F v_rel]``.
+
+    Parameters
+    ----------
+    system : StateSpace
+    omega : (n_f,) float, rad/s
+    track_psd : (n_f,) float, m^2/(rad/s), one-sided
+    delays : (n_w,) float, s
+    rows : sequence of int, optional
+        Outputs to include; default all.
+
+    Returns
+    -------
+    (m, m) float
+        In (output unit i) x (output unit j).
+    """
+    track_psd = _check_track_psd(omega, track_psd)
     H = frequency_response(system, omega, delays, method)
-    return np.abs(H) ** 2 * track_psd[:, None]
+    if rows is not None:
+        H = H[:, list(rows)]
+    weighted = H * (line_widths(omega) * track_psd)[:, None]
+    return np.real(weighted.T @ H.conj())
 
 
 def transmissibility(system, omega, delays, output=0):

@@ -47,6 +47,7 @@ __all__ = [
     "RealisedRide",
     "batch_means_error",
     "periodogram",
+    "ratio_batch_error",
     "realised_ride",
     "required_duration",
     "rms_relative_error",
@@ -113,6 +114,27 @@ def batch_means_error(y, batches=10):
     return np.std(m, axis=0, ddof=1) / np.sqrt(batches) / (2.0 * np.mean(m, axis=0))
 
 
+def ratio_batch_error(y, y_reference, batches=10):
+    """Relative standard error of ``rms(y) / rms(y_reference)`` by batch means.
+
+    Both series are cut into the same ``batches``; the ratios ``r_j`` of their batch mean
+    squares give the standard error ``std(r_j) / sqrt(batches)`` of the mean-square ratio,
+    halved for the RMS ratio. Arguments as :func:`batch_means_error`, same shapes.
+    """
+    y, y_reference = np.asarray(y, dtype=float), np.asarray(y_reference, dtype=float)
+    if y.shape != y_reference.shape:
+        raise ValueError(f"y_reference: expected shape {y.shape} (as y), got "
+                         f"{y_reference.shape}")
+    batch_means_error(y, batches)  # checks batches
+    n = len(y) // int(batches) * int(batches)
+
+    def batch_ms(z):
+        return np.mean(z[:n].reshape(int(batches), -1, *z.shape[1:]) ** 2, axis=1)
+
+    r = batch_ms(y) / batch_ms(y_reference)
+    return np.std(r, axis=0, ddof=1) / np.sqrt(batches) / (2.0 * np.mean(r, axis=0))
+
+
 def periodogram(y, dt):
     r"""One-sided FFT periodogram of a sampled series.
 
@@ -157,6 +179,10 @@ class RealisedRide:
         (:func:`rms_relative_error`) over ``duration``.
     linear_batch_error, realised_batch_error : (n_y,) float
         The same by batch means of the two series.
+    ratio_batch_error : (n_y,) float
+        Relative standard error of ``realised_rms / linear_rms`` by batch means of the ratio
+        of the batches' mean squares (:func:`ratio_batch_error`): both loops run on one track,
+        so the ratio is much steadier than either RMS.
     linear_sperling, realised_sperling : (n_y,) float
         Sperling index (``"rms"`` form, physical convention) of the periodogram of the rated
         outputs (NaN elsewhere).
@@ -179,6 +205,7 @@ class RealisedRide:
     rms_error: np.ndarray
     linear_batch_error: np.ndarray
     realised_batch_error: np.ndarray
+    ratio_batch_error: np.ndarray
     linear_sperling: np.ndarray
     realised_sperling: np.ndarray
     linear_force_rms: np.ndarray
@@ -202,7 +229,8 @@ def _pem_spectrum(closed, spectrum, speed, wheelset_x, dt, decay):
 
 def realised_ride(system, gain, velocity_rows, spectrum, speed, wheelset_x, length=None, seed=0,
                   dt=2e-3, dx=0.05, damping_range=(0.0, np.inf), inertance_range=(0.0, 0.0),
-                  rated=(0,), target_error=0.02, settle=None, batches=10, method="gaussian"):
+                  rated=(0,), target_error=0.02, settle=None, batches=10, method="gaussian",
+                  band_hz=None):
     """Linear and realised semi-active force on one seeded random track.
 
     Parameters
@@ -238,6 +266,10 @@ def realised_ride(system, gain, velocity_rows, spectrum, speed, wheelset_x, leng
         Number of batches of :func:`batch_means_error`.
     method : {"gaussian", "random_phase"}
         Of :func:`coupling.track.track_realisation`.
+    band_hz : (2,) float, Hz, optional
+        Excite only the track wavelengths seen in this frequency band at ``speed`` (the band
+        of a PEM ride, so both see the same track); the PEM spectrum that sets the length is
+        limited to it too. Default: every wavelength of the track.
 
     Returns
     -------
@@ -258,10 +290,17 @@ def realised_ride(system, gain, velocity_rows, spectrum, speed, wheelset_x, leng
     n_y = len(system.outputs)
     omega, S = _pem_spectrum(closed, spectrum, speed, wheelset_x, dt, decay)
     S = S[:, :n_y]
+    band = None
+    if band_hz is not None:
+        f_lo, f_hi = (float(f) for f in band_hz)
+        if not 0.0 <= f_lo < f_hi:
+            raise ValueError(f"band_hz must be [low, high] with 0 <= low < high, got {band_hz!r}")
+        S = np.where(((omega >= 2 * np.pi * f_lo) & (omega <= 2 * np.pi * f_hi))[:, None], S, 0.0)
+        band = (2 * np.pi * f_lo / speed, 2 * np.pi * f_hi / speed)
     span = float(np.ptp(wheelset_x))
     if length is None:
         length = speed * (settle + required_duration(omega, S[:, rated], target_error)) + span
-    x, profile = track_realisation(spectrum, length, dx, seed, method=method)
+    x, profile = track_realisation(spectrum, length, dx, seed, method=method, band=band)
     t, u, u_rate = wheelset_inputs(x, profile, speed, wheelset_x, dt)
     keep = t >= settle
     if np.count_nonzero(keep) < 2 * batches:
@@ -292,6 +331,7 @@ def realised_ride(system, gain, velocity_rows, spectrum, speed, wheelset_x, leng
         rms_error=rms_relative_error(omega, S, duration),
         linear_batch_error=batch_means_error(linear[:, :n_y], batches),
         realised_batch_error=batch_means_error(y_real[:, :n_y], batches),
+        ratio_batch_error=ratio_batch_error(y_real[:, :n_y], linear[:, :n_y], batches),
         linear_sperling=sperling(linear),
         realised_sperling=sperling(y_real),
         linear_force_rms=rms(x_lin_force),

@@ -28,6 +28,7 @@ from .riccati import ControlError
 __all__ = [
     "check_ranges",
     "clip_semi_active",
+    "gaussian_power_statistics",
     "power_injection_share",
     "reachable_force_interval",
     "realisable_force",
@@ -61,6 +62,41 @@ def power_injection_share(force, relative_velocity):
     """
     F, v = _force_velocity(force, relative_velocity)
     return float(np.count_nonzero(F * v > 0.0)) / F.size
+
+
+def gaussian_power_statistics(mean_power, force_rms, velocity_rms):
+    r"""Injection share and mean absolute power of a Gaussian force and relative velocity.
+
+    For zero-mean jointly Gaussian F and v with correlation
+    :math:`\rho = E[F v] / (\sigma_F \sigma_v)`, Sheppard's formula gives the share of time
+    with :math:`F v > 0`, :math:`1/2 + \arcsin(\rho)/\pi`, and
+    :math:`E|F v| = (2 \sigma_F \sigma_v / \pi)(\sqrt{1 - \rho^2} + \rho \arcsin \rho)`
+    (the mean of the absolute product of a bivariate normal pair). For a linear loop on a
+    Gaussian track, from the PEM covariance (coupling.pseudo_excitation.output_covariance).
+
+    Parameters
+    ----------
+    mean_power : float, W
+        ``E[F v_rel]`` (convention of :func:`power_injection_share`: > 0 injects on average).
+    force_rms : float, N
+    velocity_rms : float, m/s
+
+    Returns
+    -------
+    injection_share : float, in [0, 1]
+    mean_absolute_power : float, W
+    """
+    for name, value in (("force_rms", force_rms), ("velocity_rms", velocity_rms)):
+        if not (np.isfinite(value) and value > 0.0):
+            raise ControlError(f"{name} must be > 0 and finite, got {value!r}")
+    scale = float(force_rms) * float(velocity_rms)
+    rho = float(mean_power) / scale
+    if not abs(rho) <= 1.0 + 1e-9:  # Cauchy-Schwarz, up to rounding (also refuses nan)
+        raise ControlError(f"mean_power {mean_power!r} W exceeds force_rms x velocity_rms = "
+                           f"{scale!r} W: not a covariance of these RMS values")
+    rho = float(np.clip(rho, -1.0, 1.0))
+    asin = float(np.arcsin(rho))
+    return 0.5 + asin / np.pi, 2.0 * scale / np.pi * (np.sqrt(1.0 - rho**2) + rho * asin)
 
 
 def clip_semi_active(force, relative_velocity):

@@ -94,6 +94,9 @@ def _first_order_hold(A, B, dt):
     return Phi, Ga - Gb, Gb
 
 
+_BLOCK = 8192  # samples per block of simulate
+
+
 def simulate(system, t, u, u_rate):
     """Outputs of a linear system driven by sampled track inputs (exact for linear-in-t input).
 
@@ -114,14 +117,20 @@ def simulate(system, t, u, u_rate):
     B = system.B_track + system.A @ system.B_rate
     Phi, G0, G1 = _first_order_hold(system.A, B, dt)
     lam, V = np.linalg.eig(Phi)
-    drive = u[:-1] @ G0.T + u[1:] @ G1.T  # (n_t - 1, n)
-    modal = np.linalg.solve(V, drive.T)  # (n, n_t - 1)
-    z = np.zeros((len(lam), len(t)), complex)
-    for i, mu in enumerate(lam):
-        z[i, 1:] = scipy.signal.lfilter([1.0], [1.0, -mu], modal[i])
-    xi = np.real(V @ z).T  # (n_t, n)
+    CV = system.C @ V  # outputs of the modal coordinates
     direct = system.D_track + system.C @ system.B_rate
-    y = xi @ system.C.T + u @ direct.T + u_rate @ system.D_rate.T
+    y = u @ direct.T + u_rate @ system.D_rate.T
+    z_last = np.zeros(len(lam), complex)  # modal state at the last sample of a block
+    # in blocks of samples: memory ~ n x block, not n x n_t, for tracks of any length
+    for start in range(1, len(t), _BLOCK):
+        stop = min(start + _BLOCK, len(t))
+        drive = u[start - 1:stop - 1] @ G0.T + u[start:stop] @ G1.T  # x_k from x_{k-1}
+        modal = np.linalg.solve(V, drive.T)  # (n, block)
+        z = np.empty_like(modal)
+        for i, mu in enumerate(lam):
+            z[i], _ = scipy.signal.lfilter([1.0], [1.0, -mu], modal[i], zi=[mu * z_last[i]])
+        z_last = z[:, -1]
+        y[start:stop] += np.real(CV @ z).T
     return TimeResponse(t=t, outputs=y, names=system.outputs)
 
 
@@ -224,34 +233,33 @@ def simulate_semi_active(system, gain, velocity_rows, t, u, u_rate,
     r = u @ (R @ system.B_rate).T
     r[:, 2 * n_u:] += u @ (V @ system.B_track).T + u_rate @ (V @ system.B_rate).T
     xi = np.zeros(n)
-    xis = np.zeros((len(t), n))
+    n_y = len(system.outputs)
+    xi_outputs = np.zeros((len(t), n_y))  # C xi per sample: the state history is not kept
     signals = np.zeros((len(t), 3 * n_u))
     forces = np.zeros((len(t), n_u))
+    drive = np.vstack([drive, np.zeros(n)])
     if n_u == 1:  # one matrix-vector product per step, the law on Python floats
         law = _scalar_law(c_range, b_range, float(g[0, 0]))
-        P, gf = np.vstack([R, Phi]), Gf[:, 0]
-        drive = np.vstack([drive, np.zeros(n)])
+        P, gf = np.vstack([R, system.C, Phi]), Gf[:, 0]
         for k, (rd, rv, ra) in enumerate(r.tolist()):
-            xis[k] = xi
             o = P @ xi
             d, v, a = o[0] + rd, o[1] + rv, o[2] + ra
             signals[k] = d, v, a
+            xi_outputs[k] = o[3:3 + n_y]
             f = law(d, v, a)
             forces[k, 0] = f
-            xi = o[3:] + drive[k] + gf * f
+            xi = o[3 + n_y:] + drive[k] + gf * f
     else:  # damper only: no loop, any number of actuators
         for k in range(len(t)):
-            xis[k] = xi
             o = R @ xi + r[k]
             signals[k] = o
+            xi_outputs[k] = system.C @ xi
             forces[k] = solve_realisable_force(o[:n_u], o[n_u:2 * n_u], o[2 * n_u:], 0.0,
                                                c_range, b_range)
-            if k + 1 < len(t):
-                xi = Phi @ xi + drive[k] + Gf @ forces[k]
-    states = xis + u @ system.B_rate.T
+            xi = Phi @ xi + drive[k] + Gf @ forces[k]
     y = (
-        states @ system.C.T
-        + u @ system.D_track.T
+        xi_outputs
+        + u @ (system.C @ system.B_rate + system.D_track).T
         + u_rate @ system.D_rate.T
         + forces @ system.D_control.T
     )

@@ -328,7 +328,7 @@ def _grid(length, dx):
     return n, dOmega * np.arange(1, (n + 1) // 2), dOmega
 
 
-def track_realisation(spectrum, length, dx, seed, method="random_phase"):
+def track_realisation(spectrum, length, dx, seed, method="random_phase", band=None):
     r"""Seeded random vertical profile with the given one-sided PSD (spectral synthesis).
 
     .. math:: z(x) = \sum_k a_k \cos(\Omega_k x + \varphi_k)
@@ -348,6 +348,9 @@ def track_realisation(spectrum, length, dx, seed, method="random_phase"):
         Sample spacing; resolves wavenumbers up to :math:`\pi/dx`.
     seed : int or numpy.random.Generator
     method : {"random_phase", "gaussian"}
+    band : (2,) float, rad/m, optional
+        Keep only the wavenumbers in ``[low, high]`` (e.g. those a response band in Hz sees at a
+        speed: ``2 pi f / v``); the random draws do not depend on it.
 
     Returns
     -------
@@ -361,6 +364,11 @@ def track_realisation(spectrum, length, dx, seed, method="random_phase"):
     n, Omega, dOmega = _grid(length, dx)
     rng = np.random.default_rng(seed)
     power = spectrum.psd(Omega) * dOmega  # variance of each component, m^2
+    if band is not None:
+        low, high = (float(b) for b in band)
+        if not 0.0 <= low < high:
+            raise ValueError(f"band must be [low, high] with 0 <= low < high rad/m, got {band!r}")
+        power = np.where((Omega >= low) & (Omega <= high), power, 0.0)
     if method == "random_phase":
         coefficient = np.sqrt(2.0 * power) * np.exp(2j * np.pi * rng.random(Omega.size))
     else:

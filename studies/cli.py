@@ -11,7 +11,8 @@ Usage::
     carbody ride [CONFIG] [--json OUT]    ride comfort of the configured vehicle
     carbody convergence [CONFIG] --json OUT   comfort against the number of modes kept
     carbody view [CONFIG] [--html OUT]    animated mode shapes in the browser
-    carbody run [CONFIG] [--out DIR]      the whole study: report folder (markdown, CSV, PNG)
+    carbody run [CONFIG] [--out DIR] [--designs tuned|paper]
+                                          the whole study: report folder (markdown, CSV, PNG)
     carbody sweep CONFIG --json OUT       speeds x devices x one parameter, cached, resumable
     carbody tune [CONFIG] --json OUT      device designs tuned for the configured body
 
@@ -265,6 +266,8 @@ def _parser():
                      help="YAML file (default: the built-in shell vehicle of Wang et al. 2022)")
     run.add_argument("--out", metavar="DIR", default="carbody-report",
                      help="report folder (default ./carbody-report)")
+    run.add_argument("--designs", choices=["tuned", "paper"], default="tuned",
+                     help="device designs: tuned for this body (default) or the papers'")
     run.set_defaults(run=_run)
 
     sweep = commands.add_parser("sweep", help="speeds x devices x one parameter (sweep: key)")
@@ -279,7 +282,7 @@ def _parser():
     tune.add_argument("config", nargs="?",
                       help="YAML file (default: the built-in shell vehicle of Wang et al. 2022)")
     tune.add_argument("--device", nargs="+", action="extend", metavar="NAME",
-                      choices=["PT", "PIB", "SAT", "SAIB"],
+                      choices=["PT", "PIB", "SAT", "SAIB", "LQG"],
                       help="variants to tune (default tuning.devices)")
     tune.add_argument("--objective", choices=["rms_centre", "sperling_centre", "sperling_worst",
                                               "eq37"], help="default tuning.objective")

@@ -28,10 +28,14 @@ import numpy as np
 
 from coupling.control import ControlError, lqg, output_weights
 from coupling.parameters import Device
-from coupling.pseudo_excitation import transmissibility
+from coupling.pseudo_excitation import output_covariance, transmissibility
+from coupling.realisation import realised_ride
+from coupling.semi_active import gaussian_power_statistics
 from coupling.state_space import (
     acceleration,
     controller_gain,
+    device_stroke_rate,
+    secondary_deflection_rate,
     vehicle_state_space,
     with_controller_states,
     with_state_feedback,
@@ -52,8 +56,8 @@ from .papers import (
 from .ride import frequency_grid, ride_study
 from .vehicle_model import build_vehicle, configured_devices
 
-__all__ = ["DEVICES", "device_ride", "device_systems", "output_points", "paper_weights",
-           "variant_device"]
+__all__ = ["DEVICES", "KINDS", "LqgLoop", "device_ride", "device_systems", "output_points",
+           "paper_weights", "semi_active_loops", "semi_active_ranges", "variant_device"]
 
 DEVICES = ("PT", "PIB", "SAT", "SAIB", "LQG")
 FORCE_WEIGHT = KHADANGA_FORCE_WEIGHT  # 1/N^2 on the LQR device force, as the LQG
@@ -99,7 +103,74 @@ def variant_device(config, name):
     return first
 
 
-def device_systems(config, name, reduced=None, speeds_kmh=None):
+def _design_device(config, name, design):
+    """The device of a variant with a design's passive parameters, or the variant's own.
+
+    The design's ``parameters`` (PT, PIB) or ``base_parameters`` (SAT, SAIB) of studies.tune.
+    """
+    device = variant_device(config, name)
+    if design is None:
+        return device
+    parameters = design.get("parameters") or design.get("base_parameters")
+    return dataclasses.replace(device, **parameters) if parameters else device
+
+
+def _weights(name, kmh, design):
+    """The LQR weights at a speed: the design's at its nearest tuned speed, else the paper's.
+
+    None where the design found no stabilising weights at that speed.
+    """
+    if design is None or "weights" not in design:
+        return paper_weights(name, kmh)
+    tuned = design["weights"]
+    nearest = min(tuned, key=lambda key: abs(float(key) - kmh))
+    return tuned[nearest]
+
+
+def semi_active_loops(config, name, reduced=None, speeds_kmh=None, design=None):
+    """Open loop and LQR gain per speed of the SAT or SAIB variant.
+
+    Parameters
+    ----------
+    config, name, reduced, speeds_kmh
+        As :func:`device_systems`.
+    design : dict, optional
+        The variant's entry of :func:`studies.tune.tune_study` (``base_parameters``,
+        ``weights`` per speed; a speed with null weights has no design); default the paper's.
+
+    Returns
+    -------
+    vehicle : coupling.parameters.Vehicle
+    open_loop : StateSpace
+        Outputs: the accelerations at the rated points, then the device stroke rate (the
+        actuator's relative velocity, m/s); one control input, the force across the device.
+    gains : list of ((1, n) float or None, str or None)
+        Per speed: the gain and the error of a design that failed.
+    """
+    if name not in ("SAT", "SAIB"):
+        raise ConfigError(f"device: {name!r} is not a semi-active variant (SAT, SAIB)")
+    speeds = list(speeds_kmh or config.track.speeds_kmh)
+    vehicle = build_vehicle(config, devices=[_design_device(config, name, design)],
+                            reduced=reduced)
+    matrices = vehicle_matrices(vehicle)
+    outputs = [acceleration(x) for _, x in output_points(config, vehicle)]
+    open_loop = vehicle_state_space(matrices, [*outputs, device_stroke_rate(0)],
+                                    matrices.actuator_matrix("device", [0]))
+    gains = []
+    for kmh in speeds:
+        weights = _weights(name, kmh, design)
+        if weights is None:
+            gains.append((None, "no stabilising LQR design was found for this speed "
+                                "(see the tuning errors)"))
+            continue
+        try:
+            gains.append((lqr_device_gain(matrices, weights, "correct", FORCE_WEIGHT), None))
+        except ControlError as e:
+            gains.append((None, str(e)))
+    return vehicle, open_loop, gains
+
+
+def device_systems(config, name, reduced=None, speeds_kmh=None, design=None):
     """The closed or open loop of a variant at each speed.
 
     Parameters
@@ -111,66 +182,105 @@ def device_systems(config, name, reduced=None, speeds_kmh=None):
         The FE carbody (``vehicle.carbody.modes: fe``); solved once by the caller.
     speeds_kmh : sequence of float, optional
         Default ``track.speeds_kmh``.
+    design : dict, optional
+        PT, PIB: ``parameters`` (``stiffness``, ``damping``, ``inertance``); SAT, SAIB: as
+        :func:`semi_active_loops`; LQG: the PIB design it rides on (``parameters``) and
+        optionally ``lqg_weights`` per speed (studies.tuning.tune_lqg); default the papers'
+        designs.
 
     Returns
     -------
     vehicle : coupling.parameters.Vehicle
     systems : list of (StateSpace or None, str or None)
-        Per speed: the system (outputs: accelerations at the centre and over each bogie) and
-        the error of a design that failed.
+        Per speed: the system and the error of a design that failed. Outputs: accelerations
+        at the centre and over each bogie, then the actuators' relative velocities (SAT, SAIB:
+        the device stroke rate; LQG: each secondary deflection rate), then the actuator forces
+        (``control force i``).
     """
     if name not in VARIANTS:
         raise ConfigError(f"device: must be one of {', '.join(VARIANTS)}, got {name!r}")
     speeds = list(speeds_kmh or config.track.speeds_kmh)
+    if name in ("SAT", "SAIB"):
+        vehicle, open_loop, gains = semi_active_loops(config, name, reduced, speeds, design)
+        return vehicle, [(None, e) if g is None else (with_state_feedback(open_loop, g), None)
+                         for g, e in gains]
     devices = list(configured_devices(config))
-    if name in ("PT", "PIB", "SAT", "SAIB"):
-        devices = [variant_device(config, name)]
-    elif name == "LQG":
-        devices = devices[:1]
+    if name in ("PT", "PIB"):
+        devices = [_design_device(config, name, design)]
+    elif name == "LQG":  # on the passive PIB vehicle: the design's PIB, else the configured
+        devices = [_design_device(config, "PIB", design)] if design else devices[:1]
     vehicle = build_vehicle(config, devices=devices, reduced=reduced)
     matrices = vehicle_matrices(vehicle)
     outputs = [acceleration(x) for _, x in output_points(config, vehicle)]
     if name in ("PT", "PIB", "configured"):
         system = vehicle_state_space(matrices, outputs)
         return vehicle, [(system, None)] * len(speeds)
-    systems = []
-    if name in ("SAT", "SAIB"):
-        open_loop = vehicle_state_space(matrices, outputs, matrices.actuator_matrix("device", [0]))
-        for kmh in speeds:
-            try:
-                gain = lqr_device_gain(matrices, paper_weights(name, kmh), "correct",
-                                       FORCE_WEIGHT)
-            except ControlError as e:
-                systems.append((None, str(e)))
-                continue
-            systems.append((with_state_feedback(open_loop, gain), None))
-        return vehicle, systems
     # LQG: Khadanga and Lee's active secondary suspension
-    performance, measured = lqg_outputs(vehicle)
-    p = len(performance)
-    plant = vehicle_state_space(matrices, performance + measured + outputs,
-                                matrices.actuator_matrix("secondary"))
-    spectrum = track_spectrum(config.track.spectrum)
-    if spectrum.kind == "fra" and spectrum.Omega_r == 0.0:  # design on a stable filter
-        spectrum = dataclasses.replace(spectrum, Omega_r=FRA_DESIGN_OMEGA_R)
+    loop = LqgLoop(config, vehicle)
+    systems = []
     for kmh in speeds:
         try:
-            track = track_model(spectrum, kmh / 3.6, vehicle.wheelset_x, 2)
-            A, G, B, C, D = augment_with_track(plant, track)
-            Q, R, N = output_weights(C[:p], D[:p], KHADANGA_Q0, "correct",
-                                     input_weight=KHADANGA_FORCE_WEIGHT)
-            controller = lqg(A, B, G, C[p: 2 * p], D[p: 2 * p], Q, R, N, np.eye(1),
-                             np.diag(LQG_SENSOR_NOISE))
+            systems.append((loop.closed_loop(kmh, _lqg_weights(kmh, design)), None))
         except (ControlError, ValueError) as e:
             systems.append((None, str(e)))
-            continue
+    return vehicle, systems
+
+
+def _lqg_weights(kmh, design):
+    """The LQG's performance weights at a speed: a design's (nearest speed) or Khadanga's."""
+    tuned = (design or {}).get("lqg_weights")
+    if not tuned:
+        return KHADANGA_Q0
+    return np.asarray(tuned[min(tuned, key=lambda key: abs(float(key) - kmh))], float)
+
+
+class LqgLoop:
+    """Khadanga and Lee's LQG active secondary suspension on a vehicle, speed by speed.
+
+    The plant's actuators are the secondary suspensions (one per bogie); the regulator weighs
+    the performance outputs of studies.papers.lqg_outputs (mid-body and pitch accelerations,
+    both secondary deflections) with weights ``q0`` and the force weight 1e-9 1/N^2, the
+    Kalman filter reads the measured outputs with the sensor noise :data:`LQG_SENSOR_NOISE`,
+    both designed on the configured track's shaping filter at the speed (an FRA spectrum with
+    Khadanga and Lee's Omega_r = 0.0206 rad/m).
+    """
+
+    def __init__(self, config, vehicle):
+        matrices = vehicle_matrices(vehicle)
+        self.vehicle = vehicle
+        self.performance, measured = lqg_outputs(vehicle)
+        rated = [acceleration(x) for _, x in output_points(config, vehicle)]
+        rates = [secondary_deflection_rate(j) for j in range(len(vehicle.bogies))]
+        self.n_rated = len(rated)
+        self.plant = vehicle_state_space(matrices, self.performance + measured + rated + rates,
+                                         matrices.actuator_matrix("secondary"))
+        spectrum = track_spectrum(config.track.spectrum)
+        if spectrum.kind == "fra" and spectrum.Omega_r == 0.0:  # design on a stable filter
+            spectrum = dataclasses.replace(spectrum, Omega_r=FRA_DESIGN_OMEGA_R)
+        self.design_spectrum = spectrum
+
+    def closed_loop(self, kmh, q0=KHADANGA_Q0):
+        """Closed loop at ``kmh`` km/h: outputs rated accelerations, deflection rates, forces.
+
+        Raises
+        ------
+        ControlError, ValueError
+            If the design fails.
+        """
+        p, plant, vehicle = len(self.performance), self.plant, self.vehicle
+        track = track_model(self.design_spectrum, kmh / 3.6, vehicle.wheelset_x, 2)
+        A, G, B, C, D = augment_with_track(plant, track)
+        Q, R, N = output_weights(C[:p], D[:p], np.asarray(q0, float), "correct",
+                                 input_weight=KHADANGA_FORCE_WEIGHT)
+        controller = lqg(A, B, G, C[p: 2 * p], D[p: 2 * p], Q, R, N, np.eye(1),
+                         np.diag(LQG_SENSOR_NOISE))
         augmented = with_controller_states(plant, range(p, 2 * p), controller.A_c,
                                            controller.B_c)
         closed = with_state_feedback(augmented, controller_gain(plant, controller.C_c))
-        n_y = 2 * p + len(outputs)  # then the two actuator forces
-        rows = [*range(2 * p, n_y), n_y, n_y + 1]
-        systems.append((_select_outputs(closed, rows), None))
-    return vehicle, systems
+        n_y = len(plant.outputs)  # then the actuator forces
+        n_b = len(vehicle.bogies)
+        rows = [*range(2 * p, n_y), *range(n_y, n_y + n_b)]
+        return _select_outputs(closed, rows)
 
 
 def _select_outputs(system, rows):
@@ -180,8 +290,75 @@ def _select_outputs(system, rows):
         D_control=system.D_control[rows], outputs=tuple(system.outputs[i] for i in rows))
 
 
+KINDS = {"PT": "passive", "PIB": "passive", "configured": "passive", "SAT": "semi-active",
+         "SAIB": "semi-active", "LQG": "active"}
+
+
+def semi_active_ranges(config, name, device):
+    """Adjustable ranges of the damping and inertance of a semi-active variant's device.
+
+    The configured device's ``damping_range`` and (SAIB) ``inertance_range`` are the totals
+    the device can be set to; the passive part of the model holds ``device``'s damping and
+    inertance, so the adjustable parts are the totals minus those (coupling.semi_active); the
+    realised totals stay within the configured ranges even where the passive part lies outside
+    them. The SAT has no inerter.
+
+    Returns
+    -------
+    damping : (2,) float, N s/m
+    inertance : (2,) float, kg
+    """
+    limits = config.vehicle.devices[0]
+    c_lo, c_hi = limits.damping_range
+    b_lo, b_hi = limits.inertance_range if name == "SAIB" else (0.0, 0.0)
+    return ((c_lo - device.damping, c_hi - device.damping),
+            (b_lo - device.inertance, b_hi - device.inertance))
+
+
+def _power(system, omega, psd, delays, velocity_rows, force_rows):
+    """Mean power E[F v_rel] (W), injection share and mean |F v_rel| (W) of each actuator."""
+    cov = output_covariance(system, omega, psd, delays, [*velocity_rows, *force_rows])
+    n = len(velocity_rows)
+    out = []
+    for i in range(n):
+        power = cov[n + i, i]
+        share, absolute = gaussian_power_statistics(power, np.sqrt(cov[n + i, n + i]),
+                                                    np.sqrt(cov[i, i]))
+        out.append((float(power), share, absolute))
+    return out
+
+
+REALISATION_ERROR = 0.02  # relative standard error of the realisable RMS (ratio estimate)
+SCOUT_ERROR = 0.05  # of the linear time-domain RMS, which sets the first track length
+
+
+def _realise(open_loop, gain, spectrum, speed, wheelset_x, seed, damping_range,
+             inertance_range, n_points, band_hz):
+    """The realised loop on a track long enough for the ratio estimate's error target.
+
+    The track holds the wavelengths of the response band at this speed, as the PEM values.
+    The first track gives the linear time-domain RMS a 5 % standard error; the reported
+    realisable value is the PEM value times the realised-to-linear ratio on that track, whose
+    own error (batch means of the ratio) must be below 2 %, else the track is doubled (up to
+    three times).
+    """
+    length = None
+    for _ in range(4):
+        real = realised_ride(open_loop, gain, open_loop.C[[n_points]], spectrum, speed,
+                             wheelset_x, length=length, seed=seed, damping_range=damping_range,
+                             inertance_range=inertance_range, rated=range(n_points),
+                             target_error=SCOUT_ERROR, band_hz=band_hz)
+        if np.max(real.ratio_batch_error[:n_points]) <= REALISATION_ERROR:
+            return real
+        length = 2.0 * real.length
+    raise ControlError(f"the realised-to-linear RMS ratio still carries "
+                       f"{100 * np.max(real.ratio_batch_error[:n_points]):.1f} % standard error on "
+                       f"a {real.length / 1e3:.0f} km track (target "
+                       f"{100 * REALISATION_ERROR:g} %)")
+
+
 def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False,
-                transmissibility_kmh=None):
+                transmissibility_kmh=None, design=None, realise=False):
     """Comfort of one variant: RMS, Sperling and EN 12299 comfort per speed and point.
 
     Parameters
@@ -195,51 +372,122 @@ def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False,
         Also return the centre-acceleration PSD per speed and the transmissibility.
     transmissibility_kmh : float, optional
         Speed of the transmissibility (its delays), one of the speeds; default the last.
+    design : dict, optional
+        The variant's design (:func:`device_systems`); default the papers'.
+    realise : bool
+        SAT, SAIB: also run the realisable semi-active force in the time domain
+        (coupling.realisation.realised_ride) on a random track of the configured spectrum
+        (seed ``response.track_seed``, length for a 2 % standard error of the linear RMS), within
+        the configured device's ``damping_range`` and ``inertance_range``.
 
     Returns
     -------
     dict
-        JSON-ready: ``device``, ``speeds_kmh``, ``points``, ``rms_mps2`` and ``sperling`` and
-        ``comfort_nmv`` (speed x point, null where the design failed), ``force_rms_n`` (per
-        speed, one per actuator; empty for passive devices), ``errors`` (per speed); with
-        ``spectra``: ``frequency_hz``, ``psd_centre`` ((m/s^2)^2/Hz, speed x line) and
-        ``transmissibility_centre`` (centre displacement per track amplitude) at
+        JSON-ready: ``device``, ``kind`` (passive, semi-active, active), ``speeds_kmh``,
+        ``points``, ``rms_mps2`` and ``sperling`` and ``comfort_nmv`` (speed x point, null
+        where the design failed), ``force_rms_n`` (per speed, one per actuator; empty for
+        passive devices), ``mean_power_w``, ``absolute_power_w`` and ``injection_share`` (per
+        speed and actuator, the linear loop by PEM in the physical convention: E[F v_rel], > 0
+        injects, E|F v_rel| and the share of time F v_rel > 0), ``errors`` (per speed); with
+        ``realise``: ``realisable_rms_mps2`` and ``realisable_sperling`` (speed x point: the
+        linear values for passive and active variants; SAT, SAIB: the PEM value times the
+        realised-to-linear ratio on the same track), ``realisation`` (per speed: the
+        time-domain linear and realised RMS and Sperling, forces, shares, track length and
+        errors); with ``spectra``: ``frequency_hz``, ``psd_centre`` ((m/s^2)^2/Hz, speed x
+        line) and ``transmissibility_centre`` (centre displacement per track amplitude) at
         ``transmissibility_kmh``.
     """
     speeds = list(speeds_kmh or config.track.speeds_kmh)
-    vehicle, systems = device_systems(config, name, reduced, speeds)
+    if name in ("SAT", "SAIB"):
+        vehicle, open_loop, gains = semi_active_loops(config, name, reduced, speeds, design)
+        systems = [(None, e) if g is None else (with_state_feedback(open_loop, g), None)
+                   for g, e in gains]
+    else:
+        vehicle, systems = device_systems(config, name, reduced, speeds, design)
     r = config.response
     spectrum = track_spectrum(config.track.spectrum)
     points = output_points(config, vehicle)
-    result = {"device": name, "speeds_kmh": [float(v) for v in speeds],
+    n_p = len(points)
+    result = {"device": name, "kind": KINDS[name], "speeds_kmh": [float(v) for v in speeds],
               "points": [{"name": n, "x": float(x)} for n, x in points],
               "rms_mps2": [], "sperling": [], "comfort_nmv": [], "force_rms_n": [],
-              "errors": []}
+              "mean_power_w": [], "absolute_power_w": [], "injection_share": [], "errors": []}
+    realising = realise and name in ("SAT", "SAIB")
+    if realise:
+        result.update(realisable_rms_mps2=[], realisable_sperling=[], realisation=[])
+    if realising:
+        device = vehicle.devices[0]
+        damping_range, inertance_range = semi_active_ranges(config, name, device)
+        result["ranges"] = {"damping_n_s_per_m": list(config.vehicle.devices[0].damping_range),
+                            "inertance_kg": list(config.vehicle.devices[0].inertance_range
+                                                 if name == "SAIB" else (0.0, 0.0))}
+    omega, _ = frequency_grid(r.band_hz, r.lines)
     if spectra:
-        omega, _ = frequency_grid(r.band_hz, r.lines)
         result.update(frequency_hz=(omega / (2 * np.pi)).tolist(), psd_centre=[])
-    for kmh, (system, error) in zip(speeds, systems, strict=True):
+    x = vehicle.wheelset_x
+    for k, (kmh, (system, error)) in enumerate(zip(speeds, systems, strict=True)):
         result["errors"].append(error)
         if system is None:
-            for key in ("rms_mps2", "sperling", "comfort_nmv", "force_rms_n"):
+            for key in ("rms_mps2", "sperling", "comfort_nmv", "force_rms_n", "mean_power_w",
+                        "absolute_power_w", "injection_share",
+                        *(("realisable_rms_mps2", "realisable_sperling", "realisation")
+                          if realise else ())):
                 result[key].append(None)
             if spectra:
                 result["psd_centre"].append(None)
             continue
-        ride = ride_study(system, vehicle.wheelset_x, spectrum, [kmh], r.band_hz, r.lines,
-                          r.convention)
-        result["rms_mps2"].append(ride.rms[0, :len(points)].tolist())
-        result["force_rms_n"].append(ride.rms[0, len(points):].tolist())
-        result["sperling"].append(ride.sperling[0].tolist())
+        ride = ride_study(system, x, spectrum, [kmh], r.band_hz, r.lines, r.convention)
+        forces = [i for i, o in enumerate(system.outputs) if o.startswith("control force")]
+        rates = list(range(n_p, len(system.outputs) - len(forces)))
+        rms, sperling = ride.rms[0, :n_p].tolist(), ride.sperling[0].tolist()
+        result["rms_mps2"].append(rms)
+        result["force_rms_n"].append(ride.rms[0, forces].tolist())
+        result["sperling"].append(sperling)
         result["comfort_nmv"].append(ride.comfort[0].tolist())
+        power = []
+        if forces:
+            v = kmh / 3.6
+            power = _power(system, omega, spectrum.temporal_psd(omega, v), (x - x[0]) / v,
+                           rates, forces)
+        result["mean_power_w"].append([p[0] for p in power])
+        result["injection_share"].append([p[1] for p in power])
+        result["absolute_power_w"].append([p[2] for p in power])
         if spectra:  # per Hz: 2 pi times the per-rad/s density
             result["psd_centre"].append((2 * np.pi * ride.psd[0, :, 0]).tolist())
+        if not realise:
+            continue
+        if not realising:
+            result["realisable_rms_mps2"].append(rms)
+            result["realisable_sperling"].append(sperling)
+            result["realisation"].append(None)
+            continue
+        real = _realise(open_loop, gains[k][0], spectrum, kmh / 3.6, x, r.track_seed,
+                        damping_range, inertance_range, n_p, r.band_hz)
+        ratio = real.realised_rms[:n_p] / real.linear_rms[:n_p]
+        sperling_ratio = real.realised_sperling[:n_p] / real.linear_sperling[:n_p]
+        result["realisable_rms_mps2"].append((np.asarray(rms) * ratio).tolist())
+        result["realisable_sperling"].append((np.asarray(sperling) * sperling_ratio).tolist())
+        result["realisation"].append({
+            "linear_rms_mps2": real.linear_rms[:n_p].tolist(),
+            "realised_rms_mps2": real.realised_rms[:n_p].tolist(),
+            "linear_sperling": real.linear_sperling[:n_p].tolist(),
+            "realised_sperling": real.realised_sperling[:n_p].tolist(),
+            "rms_error": real.rms_error[:n_p].tolist(),
+            "batch_error": real.realised_batch_error[:n_p].tolist(),
+            "ratio_error": real.ratio_batch_error[:n_p].tolist(),
+            "linear_force_rms_n": real.linear_force_rms.tolist(),
+            "demanded_force_rms_n": real.demanded_force_rms.tolist(),
+            "realised_force_rms_n": real.realised_force_rms.tolist(),
+            "power_injection_share": real.power_injection_share.tolist(),
+            "clipped_share": real.clipped_share.tolist(),
+            "length_m": real.length, "settle_s": real.settle, "duration_s": real.duration,
+            "seed": r.track_seed})
     if spectra:
         kmh = speeds[-1] if transmissibility_kmh is None else transmissibility_kmh
         system = systems[int(np.argmin(np.abs(np.asarray(speeds) - kmh)))][0]
         result["transmissibility_kmh"] = float(kmh)
         if system is not None:  # |centre displacement| = |centre acceleration| / omega^2
-            x, v = vehicle.wheelset_x, kmh / 3.6
+            v = kmh / 3.6
             result["transmissibility_centre"] = (
                 transmissibility(system, omega, (x - x[0]) / v, 0) / omega**2).tolist()
     return result

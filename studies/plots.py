@@ -87,13 +87,18 @@ def _style(name):
 
 
 def comfort_figure(devices, path):
-    """RMS acceleration and Sperling index at the body centre against speed, per device."""
+    """RMS acceleration and Sperling index at the body centre against speed, per device.
+
+    The realisable values where a result has them (semi-active forces realised), else the
+    linear ones.
+    """
     plt = _pyplot()
     figure, axes = plt.subplots(1, 2, figsize=(10.4, 4.0))
     for name, result in devices.items():
         colour, line = _style(name)
         speeds = result["speeds_kmh"]
         for ax, key in ((axes[0], "rms_mps2"), (axes[1], "sperling")):
+            key = f"realisable_{key}" if f"realisable_{key}" in result else key
             values = [np.nan if v is None else v[0] for v in result[key]]
             ax.plot(speeds, values, line, marker="o", ms=3, color=colour, label=name)
     axes[0].set_ylabel("RMS vertical acceleration, centre (m/s²)")

@@ -1,9 +1,12 @@
 """The main job, ``carbody run [CONFIG] [--out DIR]``: every study on one vehicle, one report.
 
 FE model -> free-free modes (table, labels, the equivalent beam beside a shell body) ->
-reduction to the attachment points (exchange file) -> the coupled vehicle with each device
-variant of studies.devices (PT, PIB, SAT, SAIB, LQG) over the configured speeds -> comfort
-tables -> mode-count and mesh convergence -> the report folder (studies.report): report.md,
+reduction to the attachment points (exchange file) -> the device designs for this body
+(studies.tune: PT and PIB tuned, SAT and SAIB's LQR weights tuned per speed; or the papers'
+with ``designs="paper"``) -> the coupled vehicle with each device variant of studies.devices
+(PT, PIB, SAT, SAIB, LQG) over the configured speeds, the semi-active ones also with their
+realisable force in the time domain -> comfort tables and the ranking by the realisable
+numbers -> mode-count and mesh convergence -> the report folder (studies.report): report.md,
 CSV files, PNG figures, the HTML mode viewer and the config used. Without CONFIG the
 built-in shell vehicle of Wang et al. 2022 (studies/defaults/wang2022_shell.yaml) runs.
 """
@@ -18,9 +21,10 @@ from .devices import DEVICES, device_ride
 from .modes import modal_analysis, modes_summary
 from .reduce import reduce_config, solve_config, with_fe_carbody
 
-__all__ = ["DEFAULT_RUN_CONFIG", "run_study", "run_command"]
+__all__ = ["DEFAULT_RUN_CONFIG", "DESIGNS", "run_designs", "run_study", "run_command"]
 
 DEFAULT_RUN_CONFIG = "wang2022_shell"
+DESIGNS = ("tuned", "paper")
 log = logging.getLogger(__name__)
 
 
@@ -55,7 +59,47 @@ class _Steps:
         return False
 
 
-def run_study(config, out_dir, devices=DEVICES, mesh=True):
+def run_designs(config, devices, reduced=None, designs="tuned"):
+    """The designs of the run's variants: tuned for this body, or the papers'.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+    devices : sequence of str
+        The run's variants; those of ``studies.tuning_config.TUNABLE`` but the LQG get a
+        design (the LQG keeps Khadanga and Lee's weights in the run and rides on the PIB's
+        design: tuning it costs minutes on an FE body; ``carbody tune --device LQG`` does).
+    reduced : reduction.export.ReducedBody, optional
+    designs : {"tuned", "paper"}
+        ``tuned``: :func:`studies.tune.tune_study` for the config's ``tuning.objective`` (PT,
+        PIB over the tuning speeds; SAT, SAIB per speed of ``track.speeds_kmh`` on the tuned
+        PT, PIB); ``paper``: :func:`studies.tune.paper_designs`.
+
+    Returns
+    -------
+    dict
+        ``designs`` (the choice), ``objective`` and ``devices`` (name -> design, as
+        :func:`studies.tune.tune_study`).
+    """
+    from .tune import paper_designs, tune_study
+    from .tuning_config import TUNABLE
+
+    if designs not in DESIGNS:
+        raise ConfigError(f"--designs: must be one of {', '.join(DESIGNS)}, got {designs!r}")
+    names = [d for d in devices if d in TUNABLE and d != "LQG"]
+    if designs == "paper" or not names:
+        return {"designs": designs, "objective": None,
+                "devices": paper_designs(config, names)}
+    tuned = tune_study(config, names, reduced=reduced, lqr_speeds_kmh=config.track.speeds_kmh)
+    return {"designs": "tuned", "objective": tuned["objective"], "devices": tuned["devices"]}
+
+
+def _design(designs, name):
+    """A variant's design; the LQG rides on the PIB's."""
+    return designs["devices"].get("PIB" if name == "LQG" else name)
+
+
+def run_study(config, out_dir, devices=DEVICES, mesh=True, designs="tuned"):
     """Run every study of a configuration and write the report folder.
 
     Parameters
@@ -69,12 +113,14 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True):
         ``configured`` and ``LQG`` run.
     mesh : bool
         Include the mesh-convergence study (three solves).
+    designs : {"tuned", "paper"}
+        The device designs (:func:`run_designs`).
 
     Returns
     -------
     dict
-        The results (``modes``, ``comparison``, ``devices``, ``convergence``, ``seconds``) and
-        ``files`` (the paths written).
+        The results (``modes``, ``comparison``, ``designs``, ``devices``, ``convergence``,
+        ``seconds``) and ``files`` (the paths written).
     """
     from .report import write_report
 
@@ -88,8 +134,10 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True):
         devices = [d for d in devices if d not in ("PT", "PIB", "SAT", "SAIB")]
         devices = ["configured", *(d for d in devices if d != "configured")]
     config = with_fe_carbody(config)
-    steps = _Steps(["FE modes", "equivalent beam", "reduction", *devices, "convergence",
-                    "report"])
+    if designs not in DESIGNS:
+        raise ConfigError(f"--designs: must be one of {', '.join(DESIGNS)}, got {designs!r}")
+    steps = _Steps(["FE modes", "equivalent beam", "reduction", "designs", *devices,
+                    "convergence", "report"])
     start = time.perf_counter()
     results = {"config": config, "out": out}
     with steps("FE modes"):
@@ -105,10 +153,14 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True):
     with steps("reduction"):
         body, _ = reduce_config(config, analysis=analysis)
         results["reduced"] = body
+    with steps("designs"):
+        results["designs"] = run_designs(config, devices, body, designs)
     results["devices"] = {}
     for name in devices:
         with steps(name):
-            results["devices"][name] = device_ride(config, name, reduced=body, spectra=True)
+            results["devices"][name] = device_ride(
+                config, name, reduced=body, spectra=True, realise=True,
+                design=_design(results["designs"], name))
     with steps("convergence"):
         results["convergence"] = convergence_study(config, mesh=mesh, analysis=analysis)
     with steps("report"):
@@ -123,5 +175,5 @@ def run_command(args):
     from .report import summary_lines
 
     config = load_config(args.config) if args.config else builtin_config(DEFAULT_RUN_CONFIG)
-    results = run_study(config, args.out)
+    results = run_study(config, args.out, designs=args.designs)
     print("\n".join(summary_lines(results)))

@@ -3,13 +3,20 @@
 The config's ``tuning`` section (docs/config.md) says which variants, for which objective, over
 which speeds and within which bounds. Passive devices (PT, PIB) are tuned by
 :func:`coupling.device_tuning.tune_passive` on the vehicle as configured (closed-form, prescribed
-or FE carbody): every candidate's ride follows exactly from one open-loop solve. The JSON
-written (``schema`` ``carbody.tune/1``)::
+or FE carbody): every candidate's ride follows exactly from one open-loop solve. The LQR
+variants (SAT, SAIB) get weights per speed for the same objective (studies.tuning.tune_lqr), on
+the PT and PIB tuned in the same call. The JSON written (``schema`` ``carbody.tune/1``)::
 
     {"objective": NAME, "over_speeds": "mean", "speeds_kmh": [...],
      "devices": {"PIB": {"parameters": {"stiffness": N/m, "damping": N s/m, "inertance": kg},
                          "paper_parameters": {...}, "objective": {"paper": x, "tuned": y},
-                         "evaluations": n, "converged": true}, ...}}
+                         "evaluations": n, "converged": true},
+                 "SAIB": {"weights": {"200": [q1, q2, q3], ...}, "paper_weights": {...},
+                          "objective": {"paper": [...], "tuned": [...]},
+                          "base_parameters": {...}, ...}, ...}}
+
+:func:`paper_designs` gives the papers' designs in the same form; ``carbody run`` uses one or
+the other (studies.run.run_designs).
 """
 
 import dataclasses
@@ -24,13 +31,15 @@ from coupling.state_space import (
 )
 
 from .config import ConfigError, load_config, source_label
-from .devices import output_points, variant_device
+from .devices import output_points, paper_weights, variant_device
 from .io import write_json_atomic
 from .papers import PT_DEVICE
 from .ride import track_inputs
+from .tuning_config import TUNABLE
 from .vehicle_model import build_vehicle
 
-__all__ = ["SCHEMA", "PASSIVE", "passive_design", "tune_study", "tune_command"]
+__all__ = ["SCHEMA", "PASSIVE", "lqr_options", "paper_designs", "passive_design", "tune_study",
+           "tune_command"]
 
 SCHEMA = "carbody.tune/1"
 PASSIVE = {"PT": ("stiffness", "damping"), "PIB": ("stiffness", "damping", "inertance")}
@@ -95,8 +104,36 @@ def passive_design(config, name, reduced=None, objective=None, starts=()):
             "seconds": time.perf_counter() - start}
 
 
-def tune_study(config, devices=None, objective=None, reduced=None):
+def lqr_options(tuning):
+    """The LQR weight search of a ``tuning`` section: bounds, seed, budget and tolerances.
+
+    The simplex stops at 0.1 decade in log10 q or a change of 1e-3 in the objective (a sum of
+    ratios near 1): finer steps do not change a ride value in its third digit.
+    """
+    return dict(bounds=tuning.bounds.weights, seed=tuning.seed, n_start=tuning.lqr_starts,
+                max_evaluations=tuning.lqr_evaluations, xatol=0.1, fatol=1e-3)
+
+
+def _base(config, name, designs):
+    """The passive part of SAT (PT) or SAIB (PIB): the design tuned in this study, if any."""
+    base = {"SAT": "PT", "SAIB": "PIB"}[name]
+    device = variant_device(config, name)
+    if base in designs:
+        device = dataclasses.replace(device, **designs[base]["parameters"])
+    return device
+
+
+def _parameters(device):
+    return {p: float(getattr(device, p)) for p in ("stiffness", "damping", "inertance")}
+
+
+def tune_study(config, devices=None, objective=None, reduced=None, lqr_speeds_kmh=None):
     """Every requested variant tuned on the configured vehicle; the JSON of the module doc.
+
+    SAT and SAIB get LQR weights per speed (:func:`studies.tuning.tune_lqr`) for the same
+    objective, on the PT or PIB tuned in the same study (else the paper's); the LQG its
+    performance weights per speed (:func:`studies.tuning.tune_lqg`, ``lqg_weights``) on the PIB
+    vehicle likewise; their entries have ``base_parameters``, the passive part used.
 
     Parameters
     ----------
@@ -107,15 +144,22 @@ def tune_study(config, devices=None, objective=None, reduced=None):
         Default ``tuning.objective``.
     reduced : reduction.export.ReducedBody, optional
         The FE carbody; solved here when the vehicle needs it and none is given.
+    lqr_speeds_kmh : sequence of float, km/h, optional
+        Speeds of the LQR weights; default those of the passive tuning (``tuning.speeds_kmh``
+        or ``track.speeds_kmh``).
     """
     devices = list(devices or config.tuning.devices)
+    unknown = [d for d in devices if d not in TUNABLE]
+    if unknown:
+        raise ConfigError(f"tuning.devices: {unknown[0]!r} cannot be tuned; allowed: "
+                          f"{', '.join(TUNABLE)}")
     kind = objective or config.tuning.objective
     if reduced is None and config.vehicle.carbody.modes == "fe":
         from .reduce import fe_reduced_body
 
         reduced = fe_reduced_body(config)
     designs = {}
-    for name in devices:
+    for name in sorted(devices, key=TUNABLE.index):  # the passive bases first
         if name in PASSIVE:
             # a PIB holds every PT (b at its lower bound): start it also from the PT designs
             starts = [] if name == "PT" else [
@@ -123,20 +167,52 @@ def tune_study(config, devices=None, objective=None, reduced=None):
                 *([{**designs["PT"]["parameters"],
                     "inertance": config.tuning.bounds.inertance[0]}] if "PT" in designs else [])]
             designs[name] = passive_design(config, name, reduced, kind, starts)
+        elif name == "LQG":  # on the PIB tuned in the same study, else the configured one
+            from .tuning import tune_lqg
+
+            start = time.perf_counter()
+            device = variant_device(config, "PIB")
+            if "PIB" in designs:
+                device = dataclasses.replace(device, **designs["PIB"]["parameters"])
+            o = config.tuning
+            designs[name] = {**tune_lqg(config, reduced, list(lqr_speeds_kmh or _speeds(config)),
+                                        device, kind, o.lqr_starts, o.seed, o.lqr_evaluations,
+                                        o.bounds.weights),
+                             "base_parameters": _parameters(device),
+                             "seconds": time.perf_counter() - start}
         else:
-            if kind != "eq37":
-                raise ConfigError(f"tuning.objective: the LQR weights of {name} are tuned for "
-                                  f"Wang et al. 2022's eq. (37) only, got {kind!r}; use "
-                                  "objective eq37 or tune only PT and PIB")
             from .tuning import tune_lqr
 
-            designs[name] = tune_lqr(config, name, reduced, _speeds(config),
-                                     bounds=config.tuning.bounds.weights,
-                                     seed=config.tuning.seed)
+            start = time.perf_counter()
+            device = _base(config, name, designs)
+            speeds = list(lqr_speeds_kmh or _speeds(config))
+            designs[name] = {**tune_lqr(config, name, reduced, speeds, device=device,
+                                        objective=kind, **lqr_options(config.tuning)),
+                             "base_parameters": _parameters(device),
+                             "seconds": time.perf_counter() - start}
     return {"schema": SCHEMA, "source": source_label(config.source), "objective": kind,
             "over_speeds": config.tuning.over_speeds, "speeds_kmh": _speeds(config),
             "convention": config.response.convention, "spectrum": config.track.spectrum,
-            "devices": designs}
+            "devices": {name: designs[name] for name in devices}}
+
+
+def paper_designs(config, devices=TUNABLE, speeds_kmh=None):
+    """The papers' designs in the form of :func:`tune_study`'s ``devices``, nothing tuned.
+
+    PT: Wang et al. 2022's traditional device; PIB: the configured device; SAT, SAIB: those
+    with Wang et al. 2022's LQR weights at the nearest of its speeds (studies.devices).
+    """
+    speeds = [float(v) for v in (speeds_kmh or config.track.speeds_kmh)]
+    designs = {}
+    for name in devices:
+        if name in PASSIVE:
+            parameters = _parameters(variant_device(config, name))
+            designs[name] = {"parameters": parameters, "paper_parameters": parameters}
+        elif name in ("SAT", "SAIB"):
+            weights = {f"{kmh:g}": paper_weights(name, kmh) for kmh in speeds}
+            designs[name] = {"weights": weights, "paper_weights": weights,
+                             "base_parameters": _parameters(variant_device(config, name))}
+    return designs
 
 
 def _number(value):
@@ -158,7 +234,9 @@ def format_designs(result):
         else:
             pairs = [f"{kmh:g} km/h {_number(a)} -> {_number(b)}" for kmh, a, b in
                      zip(result["speeds_kmh"], value["paper"], value["tuned"], strict=True)]
-            lines.append(f"{name}: LQR weights per speed; eq. (37) " + ", ".join(pairs))
+            what = "LQG weights" if name == "LQG" else "LQR weights"
+            lines.append(f"{name}: {what} per speed; {design['objective_kind']} "
+                         + ", ".join(pairs))
     return "\n".join(lines)
 
 

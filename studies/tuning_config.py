@@ -27,7 +27,7 @@ __all__ = ["OBJECTIVES", "OVER_SPEEDS", "PASSIVE_PARAMETERS", "TUNABLE", "Tuning
 
 OBJECTIVES = ("rms_centre", "sperling_centre", "sperling_worst", "eq37")
 OVER_SPEEDS = ("mean", "worst")
-TUNABLE = ("PT", "PIB", "SAT", "SAIB")
+TUNABLE = ("PT", "PIB", "SAT", "SAIB", "LQG")
 PASSIVE_PARAMETERS = ("stiffness", "damping", "inertance")
 
 
@@ -52,12 +52,14 @@ class TuningBounds:
 class TuningConfig:
     """Which device variants are tuned, for what, over which speeds."""
 
-    devices: tuple[str, ...] = ("PT", "PIB")            # PT, PIB, SAT, SAIB
+    devices: tuple[str, ...] = ("PT", "PIB")            # PT, PIB, SAT, SAIB, LQG
     parameters: tuple[str, ...] | None = None          # of PASSIVE_PARAMETERS; None: all of each
     objective: str = "rms_centre"                      # OBJECTIVES
     over_speeds: str = "mean"                          # mean | worst
     speeds_kmh: tuple[float, ...] | None = None        # km/h; None: track.speeds_kmh
     seed: int = 0                                      # of the global start of the search
+    lqr_starts: int = 8                                # Sobol points of the LQR global start
+    lqr_evaluations: int = 25                          # Nelder-Mead budget per LQR speed
     bounds: TuningBounds = TuningBounds()
 
 
@@ -75,6 +77,9 @@ TUNING_SPECS = {
         _Field("speeds_kmh", "floats", _rule(lambda v: all(s > 0 for s in v),
                                              "must be speeds > 0 (km/h)"), optional=True),
         _Field("seed", "int", _between(0, 2**31 - 1)),
+        _Field("lqr_starts", "int", _rule(lambda v: v == 0 or (1 <= v <= 1024 and v & (v - 1) == 0),
+                                          "must be 0 or a power of 2 up to 1024")),
+        _Field("lqr_evaluations", "int", _between(1, 10_000)),
         _Field("bounds", TuningBounds),
     ),
 }

@@ -85,6 +85,9 @@ class DeviceConfig:
     damping: float                                 # N s/m
     inertance: float = 0.0                         # kg; 0 = traditional device (PT)
     name: str = ""
+    # semi-active limits (SAT, SAIB): total damping and inertance the device can be set to
+    damping_range: tuple[float, float] = (0.0, 2.0e5)    # N s/m
+    inertance_range: tuple[float, float] = (0.0, 1.0e4)  # kg (Wang et al. 2022: up to 1e4 kg)
 
 
 @dataclass(frozen=True)
@@ -111,11 +114,18 @@ class ResponseConfig:
     band_hz: tuple[float, ...] = (0.3, 100.0)      # Hz, Wang et al. 2022's band
     lines: int = 2500                              # frequency lines, Wang et al. 2022's N
     convention: str = "physical"                   # physical | paper (Wang et al. 2022 as printed)
+    track_seed: int = 0                            # of the random track of the semi-active runs
 
 
 def _band(value):
     if len(value) != 2 or not 0.0 < value[0] < value[1]:
         return "must be [low, high] with 0 < low < high"
+    return None
+
+
+def _range(value):
+    if len(value) != 2 or not 0.0 <= value[0] <= value[1]:
+        return "must be [low, high] with 0 <= low <= high"
     return None
 
 
@@ -148,6 +158,8 @@ VEHICLE_SPECS = {
         _Field("damping", "float", _nonnegative),
         _Field("inertance", "float", _nonnegative),
         _Field("name", "str"),
+        _Field("damping_range", "floats", _range),
+        _Field("inertance_range", "floats", _range),
     ),
     VehicleConfig: (
         _Field("carbody", VehicleCarbodyConfig),
@@ -162,5 +174,6 @@ VEHICLE_SPECS = {
         _Field("band_hz", "floats", _band),
         _Field("lines", "int", _between(10, 1_000_000)),
         _Field("convention", "str", _one_of(CONVENTIONS)),
+        _Field("track_seed", "int", _between(0, 2**31 - 1)),
     ),
 }

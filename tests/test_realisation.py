@@ -1,19 +1,20 @@
 """Realised semi-active forces in the time domain: coupling.simulate.simulate_semi_active and
 coupling.realisation, on Wang et al. 2022's vehicle (tests/vehicles.py) with its SAIB design at
-350 km/h (Table 2 weights, built as studies.papers builds it).
+350 km/h (Table 2 weights, built as studies.papers builds it). The last checks: the batch-means
+error of a ratio of RMS values (ratio_batch_error) in closed cases, and the ratio estimate
+PEM linear RMS x realised / linear RMS of a short track against the realised RMS of long ones.
 
 Ranges (Wang et al. 2022, section 4): the passive model holds the base 8000 N s/m and 2080 kg,
 the controlled force is the adjustable part; the inertance may reach 1e4 kg; the paper states no
 damping limit, so the total damping is taken in [0, 2e4] N s/m here.
 """
 
-import functools
 
 import numpy as np
 import pytest
 import scipy.signal
 from numpy.testing import assert_allclose, assert_array_equal
-from vehicles import PIB, wang2022_vehicle
+from vehicles import saib_loop
 
 from coupling.comfort import sperling_equivalent_weighting, sperling_index_from_psd
 from coupling.control import ControlError
@@ -21,6 +22,7 @@ from coupling.pseudo_excitation import pseudo_excitation_psd
 from coupling.realisation import (
     batch_means_error,
     periodogram,
+    ratio_batch_error,
     realised_ride,
     rms_relative_error,
 )
@@ -28,15 +30,9 @@ from coupling.semi_active import reachable_force_interval, realisable_force
 from coupling.simulate import _first_order_hold, simulate, simulate_semi_active, wheelset_inputs
 from coupling.spectral import rms_from_psd
 from coupling.state_space import (
-    acceleration,
-    device_stroke,
-    device_stroke_rate,
-    vehicle_state_space,
     with_state_feedback,
 )
 from coupling.track import german_spectrum, realisation_wavenumbers, track_realisation
-from coupling.vehicle import vehicle_matrices
-from studies.papers import WANG2022, lqr_device_gain
 
 SPEED = 350 / 3.6
 SPECTRUM = german_spectrum("low")
@@ -45,15 +41,9 @@ INERTANCE = (-2080.0, 1e4 - 2080.0)  # adjustable part of a total b in [0, 1e4] 
 SETTLE = 15.0  # s: ln(1e3) / 0.45 1/s, the slowest decay of the open and closed loop
 
 
-@functools.lru_cache
 def saib():
-    """Vehicle, open loop (mid-body acceleration, stroke, stroke rate), SAIB gain, V rows."""
-    v = wang2022_vehicle(PIB)
-    m = vehicle_matrices(v)
-    system = vehicle_state_space(m, [acceleration(12.25), device_stroke(0), device_stroke_rate(0)],
-                                 m.actuator_matrix("device", [0]))
-    gain = lqr_device_gain(m, WANG2022["weights"]["SAIB"][-1])
-    return v, system, gain, system.C[[2]]
+    """Wang et al. 2022's SAIB loop at 350 km/h (tests/vehicles.py)."""
+    return saib_loop()
 
 
 def _track(length, seed, dt=2e-3):
@@ -243,3 +233,69 @@ def test_bad_input_names_the_argument():
         batch_means_error(np.ones(10), 1)
     with pytest.raises(ValueError, match="duration must be > 0"):
         rms_relative_error([1.0, 2.0], [1.0, 1.0], 0.0)
+
+
+def test_ratio_batch_error_in_closed_cases():
+    rng = np.random.default_rng(8)
+    y = rng.standard_normal((20_000, 2))
+    # y = a y_ref: every batch has the ratio a^2, no scatter at all (rounding ~1e-16)
+    assert ratio_batch_error(-3.0 * y[:, 0], y[:, 0]) == pytest.approx(0.0, abs=1e-12)
+    assert_allclose(ratio_batch_error(y * [2.0, 0.5], y, batches=20), 0.0, rtol=0, atol=1e-12)
+    # independent white noise: each batch mean square of n_b unit Gaussians has variance
+    # 2 / n_b, so the ratio of two has 4 / n_b, the mean of B ratios 4 / n, and the RMS ratio
+    # the relative error sqrt(4 / n) / 2 = 1 / sqrt(n); within 4 x the 1/sqrt(2 * 99) scatter
+    # of a standard deviation of 100 batches
+    z = rng.standard_normal((2, 100_000))
+    assert ratio_batch_error(z[0], z[1], 100) == pytest.approx(1 / np.sqrt(z.shape[1]),
+                                                               rel=4 / np.sqrt(2 * 99))
+    with pytest.raises(ValueError, match=r"y_reference: expected shape \(20000, 2\)"):
+        ratio_batch_error(y, y[:, 0])
+    with pytest.raises(ValueError, match="batches must be an integer"):
+        ratio_batch_error(y, y, 1)
+
+
+def test_ratio_estimate_of_a_short_track_agrees_with_long_tracks():
+    v, system, gain, V = saib()
+
+    def ride(seed, length=None):
+        return realised_ride(system, gain, V, SPECTRUM, SPEED, v.wheelset_x, length=length,
+                             seed=seed, damping_range=DAMPING, inertance_range=INERTANCE,
+                             rated=(0,), target_error=0.05)
+
+    short = ride(0)  # the default length for 5 % on the linear acceleration RMS: ~38 s
+    ratio = short.realised_rms / short.linear_rms
+    # the limits matter: the realised RMS differs from the linear one by several % (measured
+    # +7 % acceleration, -20 % stroke, -10 % stroke rate); on the rated acceleration by more
+    # than 4 of ratio_batch_error (measured 6.6 of them)
+    assert abs(ratio[0] - 1.0) > 4 * short.ratio_batch_error[0], (ratio, short.ratio_batch_error)
+    estimate = short.pem_rms * ratio  # the PEM value is exact; the ratio carries the error
+    # three tracks 4 times longer, other seeds, realised directly
+    length = SPEED * (short.settle + 4 * short.duration) + np.ptp(v.wheelset_x)
+    long = [ride(seed, length) for seed in (1, 2, 3)]
+    direct = np.mean([r.realised_rms for r in long], axis=0)
+    se_long = np.sqrt(np.mean([r.realised_batch_error**2 for r in long], axis=0) / len(long))
+    # relative standard errors of the two sides, independent tracks; 4 of the combined one.
+    # Each batch error comes from 10 batches (a t distribution with 9 degrees of freedom: a
+    # false failure has probability ~3e-3 per output); over 30 seeds the short-track
+    # estimate scattered about the mean of 16 long tracks as 1.2-1.3 of its ratio_batch_error
+    se = np.hypot(short.ratio_batch_error, se_long)
+    assert np.all(np.abs(estimate / direct - 1.0) < 4 * se), (estimate / direct - 1.0, se)
+    # the point of the estimate: the ratio of two loops on one track scatters much less than
+    # the realised RMS itself (measured 0.26-0.37 of it)
+    assert np.all(short.ratio_batch_error < short.realised_batch_error), (
+        short.ratio_batch_error, short.realised_batch_error)
+
+
+def test_a_band_limited_track_gives_the_pem_values_of_that_band():
+    # the track holds only the wavelengths of 0.3-100 Hz at the speed; the PEM spectrum that
+    # sets the length is cut to the same band, so the linear time-domain RMS is its PEM RMS
+    # within the statistical error (4 standard errors)
+    _, system, gain, V = saib()
+    v = saib()[0]
+    ride = realised_ride(system, gain, V, SPECTRUM, SPEED, v.wheelset_x, seed=3,
+                         damping_range=DAMPING, inertance_range=INERTANCE, settle=SETTLE,
+                         target_error=0.04, band_hz=(0.3, 100.0))
+    assert np.all(np.abs(ride.linear_rms / ride.pem_rms - 1) < 4 * ride.rms_error)
+    with pytest.raises(ValueError, match="band_hz must be"):
+        realised_ride(system, gain, V, SPECTRUM, SPEED, v.wheelset_x, length=500.0,
+                      band_hz=(100.0, 0.3))

@@ -14,11 +14,13 @@ import pytest
 from studies.cli import main
 from studies.config import DEFAULTS_DIR, builtin_config, parse_config
 from studies.devices import device_ride
+from studies.papers import WANG2022
 from studies.run import run_study
 
 EXPECTED = {"report.md", "config.yaml", "modes.csv", "comfort.csv", "convergence.csv",
-            "body.npz", "body.yaml", "comfort.png", "psd.png", "transmissibility.png",
-            "convergence.png", "frequency_convergence.png", "modes.html", "results.json"}
+            "designs.csv", "body.npz", "body.yaml", "comfort.png", "psd.png",
+            "transmissibility.png", "convergence.png", "frequency_convergence.png", "modes.html",
+            "results.json"}
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
@@ -62,10 +64,60 @@ def test_comfort_csv_holds_the_device_results_unchanged(small_run):
     config = results["config"]
     rows = list(csv.DictReader((out / "comfort.csv").open()))
     assert len(rows) == 5 * 2 * 3  # devices x speeds x points
-    direct = device_ride(config, "PIB", reduced=results["reduced"])
+    design = results["designs"]["devices"]["PIB"]
+    direct = device_ride(config, "PIB", reduced=results["reduced"], design=design)
     pib = [r for r in rows if r["device"] == "PIB" and r["point"] == "centre"]
     np.testing.assert_allclose([float(r["rms_mps2"]) for r in pib],
                                [v[0] for v in direct["rms_mps2"]], rtol=1e-12)
+    # a passive device's realisable values are its linear ones
+    assert [r["realisable_rms_mps2"] for r in pib] == [r["rms_mps2"] for r in pib]
+    saib = [r for r in rows if r["device"] == "SAIB"]
+    assert {r["kind"] for r in saib} == {"semi-active"}
+    np.testing.assert_allclose([float(r["realisable_rms_mps2"]) for r in saib],
+                               np.ravel(results["devices"]["SAIB"]["realisable_rms_mps2"]),
+                               rtol=1e-12)
+
+
+def test_the_run_uses_designs_tuned_for_its_body(small_run):
+    results, out = small_run
+    designs = results["designs"]
+    assert designs["designs"] == "tuned" and designs["objective"] == "rms_centre"
+    assert set(designs["devices"]) == {"PT", "PIB", "SAT", "SAIB"}
+    # the tuned passive devices ride no worse than the papers' on the tuning objective
+    for name in ("PT", "PIB"):
+        objective = designs["devices"][name]["objective"]
+        assert objective["tuned"] <= objective["paper"], name
+    # SAT and SAIB ride on the tuned PT and PIB, with weights at every speed of the run
+    assert designs["devices"]["SAIB"]["base_parameters"] == \
+        designs["devices"]["PIB"]["parameters"]
+    assert list(designs["devices"]["SAT"]["weights"]) == ["200", "350"]
+    rows = list(csv.DictReader((out / "designs.csv").open()))
+    assert len(rows) == 4 * 2
+    text = (out / "report.md").read_text()
+    assert "## Device designs" in text and "tuned for this body on `rms_centre`" in text
+    # the ranking lists the variants by their realisable centre RMS, lowest first
+    table = text.split("### Ranking by the realisable centre RMS")[1].split("\n\n")[1]
+    for line, k in zip(table.splitlines()[2:], range(2), strict=True):
+        values = [float(cell.split()[1]) for cell in line.split("|")[2:-1] if cell.strip()]
+        assert values == sorted(values)
+        best = min(r.get("realisable_rms_mps2", r["rms_mps2"])[k][0]
+                   for r in results["devices"].values())
+        assert values[0] == pytest.approx(best, abs=5e-5)
+    assert "### Semi-active: linear LQR force against the realisable force" in text
+    assert "### Active: actuator force and power" in text
+
+
+def test_the_papers_designs_on_request(tmp_path):
+    config = small_vehicle()
+    results = run_study(config, tmp_path, mesh=False, designs="paper")
+    designs = results["designs"]["devices"]
+    assert designs["PIB"]["parameters"] == designs["PIB"]["paper_parameters"]
+    paper = device_ride(results["config"], "PIB", reduced=results["reduced"])
+    assert results["devices"]["PIB"]["rms_mps2"] == paper["rms_mps2"]
+    assert designs["SAIB"]["weights"]["350"] == WANG2022["weights"]["SAIB"][-1]
+    # the semi-active forces are realised whatever the design
+    assert all(q is not None for q in results["devices"]["SAIB"]["realisation"])
+    assert "the papers' designs" in (tmp_path / "report.md").read_text()
 
 
 def test_report_states_the_answers(small_run):

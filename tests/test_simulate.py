@@ -142,3 +142,22 @@ def test_time_domain_rms_agrees_with_pem_within_its_statistical_spread():
         time_domain, lines = _period_mean_square("gaussian", seed=seed)
         sigma = np.sqrt(np.sum(lines**2)) / lines.sum()
         assert abs(time_domain / lines.sum() - 1) < 4 * sigma, (seed, sigma)
+
+
+def test_the_blocks_of_a_long_simulation_join_exactly(monkeypatch):
+    # the solution of x_{k+1} = Phi x_k + d_k does not depend on where the recursion is cut:
+    # blocks of 7 samples against one block, rounding only
+    import importlib
+
+    sim = importlib.import_module("coupling.simulate")
+
+    v = wang2022_vehicle(PIB)
+    system = vehicle_state_space(vehicle_matrices(v), [acceleration(12.25), device_stroke(0)])
+    x = np.linspace(0.0, 200.0, 4001)
+    profile = 1e-3 * np.sin(2 * np.pi * x / 17.0) + 5e-4 * np.sin(2 * np.pi * x / 3.1)
+    t, u, u_rate = wheelset_inputs(x, profile, SPEED, v.wheelset_x, dt=2e-3)
+    monkeypatch.setattr(sim, "_BLOCK", 10**9)
+    whole = simulate(system, t, u, u_rate).outputs
+    monkeypatch.setattr(sim, "_BLOCK", 7)
+    blocks = simulate(system, t, u, u_rate).outputs
+    assert_allclose(blocks, whole, rtol=0, atol=1e-12 * np.abs(whole).max())

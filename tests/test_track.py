@@ -367,3 +367,21 @@ def test_inputs_not_mutated():
     table_spectrum(Omega, S).psd(Omega)
     assert_allclose(Omega, before[0], rtol=0, atol=0)
     assert_allclose(S, before[1], rtol=0, atol=0)
+
+
+def test_band_limited_realisation_keeps_only_the_band_and_its_variance():
+    spectrum = german_spectrum("low")
+    Omega, dOmega = realisation_wavenumbers(1000.0, 0.25)
+    band = (0.05, 2.0)  # rad/m
+    full = track_realisation(spectrum, 1000.0, 0.25, seed=4)[1]
+    z = track_realisation(spectrum, 1000.0, 0.25, seed=4, band=band)[1]
+    inside = (Omega >= band[0]) & (Omega <= band[1])
+    X, X_full = np.fft.rfft(z)[1 : Omega.size + 1], np.fft.rfft(full)[1 : Omega.size + 1]
+    # the same draws: the band's components unchanged, the others removed (FFT rounding)
+    scale = np.abs(X_full).max()
+    assert_allclose(X[inside], X_full[inside], rtol=0, atol=1e-12 * scale)
+    assert np.abs(X[~inside]).max() < 1e-12 * scale
+    # Parseval: the variance is the PSD summed over the band only
+    assert np.var(z) == pytest.approx(np.sum(spectrum.psd(Omega[inside]) * dOmega), rel=1e-12)
+    with pytest.raises(ValueError, match="band must be"):
+        track_realisation(spectrum, 1000.0, 0.25, seed=4, band=(2.0, 1.0))

@@ -17,6 +17,7 @@ from coupling.track import track_spectrum
 from coupling.vehicle import vehicle_matrices
 from studies.cli import main
 from studies.config import parse_config
+from studies.devices import device_ride
 from studies.ride import ride_study
 from studies.tune import tune_study
 from studies.vehicle_model import build_vehicle
@@ -126,8 +127,50 @@ def test_lqr_weights_are_tuned_per_speed_for_eq37(tmp_path):
         assert tuned <= paper
 
 
-def test_lqr_devices_need_the_eq37_objective(tmp_path, capsys):
+def test_lqr_weights_tuned_for_the_centre_rms_equal_an_independent_ride():
+    # SAT on the PT tuned in the same study; the objective per speed is the centre RMS
+    config = parse_config(SMALL)
+    result = tune_study(config, ["PT", "SAT"])["devices"]
+    sat, pt = result["SAT"], result["PT"]
+    assert sat["objective_kind"] == "rms_centre"
+    assert sat["base_parameters"] == pt["parameters"]
+    # reference: studies.devices assembles the closed loop with the tuned weights and solves
+    # it by PEM (studies.ride.ride_study), not through the tuner's cached open-loop responses;
+    # the same integral of the same spectra, so rounding only
+    ride = device_ride(config, "SAT", design=sat)
+    np.testing.assert_allclose(sat["objective"]["tuned"], [v[0] for v in ride["rms_mps2"]],
+                               rtol=1e-9)
+    paper = device_ride(config, "SAT", design={**sat, "weights": sat["paper_weights"]})
+    np.testing.assert_allclose(sat["objective"]["paper"], [v[0] for v in paper["rms_mps2"]],
+                               rtol=1e-9)
+    for before, after in zip(sat["objective"]["paper"], sat["objective"]["tuned"], strict=True):
+        assert after <= before
+
+
+def test_lqg_weights_tuned_per_speed_equal_an_independent_ride(tmp_path):
     path = tmp_path / "v.yaml"
     path.write_text(yaml.safe_dump(SMALL))
-    assert main(["tune", str(path), "--device", "SAT", "--json", str(tmp_path / "o.json")]) == 2
-    assert "tuned for Wang et al. 2022's eq. (37) only" in capsys.readouterr().err
+    out = tmp_path / "o.json"
+    assert main(["tune", str(path), "--device", "PIB", "LQG", "--json", str(out)]) == 0
+    written = json.loads(out.read_text())["devices"]
+    lqg = written["LQG"]
+    assert list(lqg["lqg_weights"]) == ["200", "350"]
+    assert lqg["base_parameters"] == written["PIB"]["parameters"]
+    # reference: studies.devices' LQG closed loop with the tuned weights, solved by PEM
+    config = parse_config(SMALL)
+    ride = device_ride(config, "LQG", design={"parameters": lqg["base_parameters"],
+                                              "lqg_weights": lqg["lqg_weights"]})
+    np.testing.assert_allclose(lqg["objective"]["tuned"], [v[0] for v in ride["rms_mps2"]],
+                               rtol=1e-9)
+    # the search starts from Khadanga and Lee's weights: never worse than them
+    for before, after in zip(lqg["objective"]["paper"], lqg["objective"]["tuned"], strict=True):
+        assert after <= before
+
+
+def test_the_lqg_is_not_tuned_for_eq37(tmp_path, capsys):
+    path = tmp_path / "v.yaml"
+    path.write_text(yaml.safe_dump(SMALL))
+    assert main(["tune", str(path), "--device", "LQG", "--objective", "eq37", "--json",
+                 str(tmp_path / "o.json")]) == 2
+    assert "the LQG is tuned for rms_centre, sperling_centre or sperling_worst" in \
+        capsys.readouterr().err

@@ -53,6 +53,15 @@ def test_the_paper_vehicles_load():
         ({"vehicle": {"devices": [{"x": 1, "mass": 1, "stiffness": 1, "damping": 0,
                                    "inertance": -1}]}}, r"inertance: must be >= 0"),
         ({"vehicle": {"bogie": {}}}, r"did you mean 'bogies'"),
+        ({"vehicle": {"devices": [{"x": 1, "mass": 1, "stiffness": 1, "damping": 0,
+                                   "damping_range": [2e4, 1e3]}]}},
+         r"devices\[0\]\.damping_range: must be \[low, high\] with 0 <= low <= high"),
+        ({"vehicle": {"devices": [{"x": 1, "mass": 1, "stiffness": 1, "damping": 0,
+                                   "inertance_range": [0, float("inf")]}]}},
+         r"devices\[0\]\.inertance_range\[1\]: must be a finite number"),
+        ({"response": {"track_seed": -1}}, r"response\.track_seed: must be between 0"),
+        ({"tuning": {"lqr_starts": 6}}, r"tuning\.lqr_starts: must be 0 or a power of 2"),
+        ({"tuning": {"lqr_evaluations": 0}}, r"tuning\.lqr_evaluations: must be between 1"),
     ],
 )
 def test_bad_values_are_refused_when_read(data, pattern):

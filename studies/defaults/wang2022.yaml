@@ -41,7 +41,8 @@ vehicle:
     secondary_stiffness: 2.6e+5
     secondary_damping: 2.0e+4
   devices:
-    - {name: PIB, x: 12.25, mass: 4500.0, stiffness: 160798.0, damping: 8000.0, inertance: 2080.0}
+    - {name: PIB, x: 12.25, mass: 4500.0, stiffness: 160798.0, damping: 8000.0, inertance: 2080.0,
+       damping_range: [0.0, 2.0e+5], inertance_range: [0.0, 1.0e+4]}
 track:
   spectrum: german_low
   speeds_kmh: [200, 230, 260, 290, 320, 350]
