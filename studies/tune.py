@@ -20,6 +20,7 @@ the other (studies.run.run_designs).
 """
 
 import dataclasses
+import os
 import time
 
 from coupling.device_tuning import DeviceObjective, device_response, tune_passive
@@ -32,6 +33,7 @@ from coupling.state_space import (
 
 from .config import ConfigError, load_config, source_label
 from .devices import output_points, paper_weights, variant_device
+from .executor import executor
 from .io import write_json_atomic
 from .papers import PT_DEVICE
 from .ride import track_inputs
@@ -115,12 +117,36 @@ def lqr_options(tuning):
 
 
 def _base(config, name, designs):
-    """The passive part of SAT (PT) or SAIB (PIB): the design tuned in this study, if any."""
-    base = {"SAT": "PT", "SAIB": "PIB"}[name]
-    device = variant_device(config, name)
+    """The passive part of SAT (PT), SAIB or LQG (PIB): the design tuned in this study, if any."""
+    base = {"SAT": "PT", "SAIB": "PIB", "LQG": "PIB"}[name]
+    device = variant_device(config, base if name == "LQG" else name)
     if base in designs:
         device = dataclasses.replace(device, **designs[base]["parameters"])
     return device
+
+
+def _controller_design(task):
+    """One controller's weights per speed (a task of :func:`tune_study`), one BLAS thread.
+
+    SAT, SAIB: :func:`studies.tuning.tune_lqr`; LQG: :func:`studies.tuning.tune_lqg`. One BLAS
+    thread whether it runs alone or beside another: the same bits either way.
+    """
+    from threadpoolctl import threadpool_limits
+
+    from .tuning import tune_lqg, tune_lqr
+
+    config, name, reduced, speeds, device, kind = task
+    start = time.perf_counter()
+    with threadpool_limits(1):
+        if name == "LQG":
+            o = config.tuning
+            design = tune_lqg(config, reduced, speeds, device, kind, o.lqr_starts, o.seed,
+                              o.lqr_evaluations, o.bounds.weights)
+        else:
+            design = tune_lqr(config, name, reduced, speeds, device=device, objective=kind,
+                              **lqr_options(config.tuning))
+    return {**design, "base_parameters": _parameters(device),
+            "seconds": time.perf_counter() - start}
 
 
 def _parameters(device):
@@ -159,37 +185,22 @@ def tune_study(config, devices=None, objective=None, reduced=None, lqr_speeds_km
 
         reduced = fe_reduced_body(config)
     designs = {}
-    for name in sorted(devices, key=TUNABLE.index):  # the passive bases first
-        if name in PASSIVE:
-            # a PIB holds every PT (b at its lower bound): start it also from the PT designs
-            starts = [] if name == "PT" else [
-                {**PT_DEVICE, "inertance": config.tuning.bounds.inertance[0]},
-                *([{**designs["PT"]["parameters"],
-                    "inertance": config.tuning.bounds.inertance[0]}] if "PT" in designs else [])]
-            designs[name] = passive_design(config, name, reduced, kind, starts)
-        elif name == "LQG":  # on the PIB tuned in the same study, else the configured one
-            from .tuning import tune_lqg
-
-            start = time.perf_counter()
-            device = variant_device(config, "PIB")
-            if "PIB" in designs:
-                device = dataclasses.replace(device, **designs["PIB"]["parameters"])
-            o = config.tuning
-            designs[name] = {**tune_lqg(config, reduced, list(lqr_speeds_kmh or _speeds(config)),
-                                        device, kind, o.lqr_starts, o.seed, o.lqr_evaluations,
-                                        o.bounds.weights),
-                             "base_parameters": _parameters(device),
-                             "seconds": time.perf_counter() - start}
-        else:
-            from .tuning import tune_lqr
-
-            start = time.perf_counter()
-            device = _base(config, name, designs)
-            speeds = list(lqr_speeds_kmh or _speeds(config))
-            designs[name] = {**tune_lqr(config, name, reduced, speeds, device=device,
-                                        objective=kind, **lqr_options(config.tuning)),
-                             "base_parameters": _parameters(device),
-                             "seconds": time.perf_counter() - start}
+    for name in [d for d in PASSIVE if d in devices]:  # the passive bases first
+        # a PIB holds every PT (b at its lower bound): start it also from the PT designs
+        starts = [] if name == "PT" else [
+            {**PT_DEVICE, "inertance": config.tuning.bounds.inertance[0]},
+            *([{**designs["PT"]["parameters"],
+                "inertance": config.tuning.bounds.inertance[0]}] if "PT" in designs else [])]
+        designs[name] = passive_design(config, name, reduced, kind, starts)
+    speeds = list(lqr_speeds_kmh or _speeds(config))
+    tasks = [(config, name, reduced, speeds, _base(config, name, designs), kind)
+             for name in TUNABLE if name in devices and name not in PASSIVE]
+    # the controller searches are independent: one process each, up to the cores there are
+    workers = max(1, min(len(tasks), os.cpu_count() or 1))
+    with executor("local", workers=workers) as ex:
+        futures = [ex.submit(_controller_design, task) for task in tasks]
+        for task, future in zip(tasks, futures, strict=True):
+            designs[task[1]] = future.result()
     return {"schema": SCHEMA, "source": source_label(config.source), "objective": kind,
             "over_speeds": config.tuning.over_speeds, "speeds_kmh": _speeds(config),
             "convention": config.response.convention, "spectrum": config.track.spectrum,

@@ -157,13 +157,19 @@ def test_convergence_csv_holds_every_count_and_the_report_a_summary(small_run):
 
 
 def test_default_run_from_the_command_line(tmp_path, monkeypatch, capsys):
-    # the README's first command: the built-in shell vehicle of Wang et al. 2022 (1-2 minutes)
+    # the README's first command: the built-in shell vehicle of Wang et al. 2022 (about 3 minutes)
     monkeypatch.chdir(tmp_path)
     assert main(["run"]) == 0
     out = tmp_path / "carbody-report"
     assert {p.name for p in out.iterdir()} == EXPECTED
     printed = capsys.readouterr().out
     assert "report: " in printed and "41220 DOF" in printed
+    # the verdict comes from designs tuned for this body, with realised semi-active forces
+    assert "rides best of the realisable variants" in printed or \
+        "ride best of the realisable variants" in printed
+    data = json.loads((out / "results.json").read_text())
+    assert data["designs"]["designs"] == "tuned"
+    assert all(q is not None for q in data["devices"]["SAIB"]["realisation"])
     # a report names no folder of the machine that wrote it
     for name in ("report.md", "results.json"):
         text = (out / name).read_text()

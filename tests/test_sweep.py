@@ -248,11 +248,12 @@ def test_ctrl_c_keeps_the_finished_points_and_the_rerun_completes(tmp_path, monk
          "--workers", "2"], env=env, start_new_session=True, stdout=subprocess.PIPE,
         stderr=subprocess.PIPE, text=True)
     points = tmp_path / "c" / "sweeps"
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 120
     while not list(points.rglob("*.json")) and time.monotonic() < deadline:
         time.sleep(0.05)
     os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole group
-    out, err = process.communicate(timeout=30)
+    # generous margins: a loaded machine (the whole suite on 2 cores) is slow, not wrong
+    out, err = process.communicate(timeout=120)
     assert process.returncode == 130, (out[-2000:], err[-2000:])
     assert "run the same command again to resume" in out
     saved = len(list(points.rglob("*.json")))

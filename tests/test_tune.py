@@ -174,3 +174,14 @@ def test_the_lqg_is_not_tuned_for_eq37(tmp_path, capsys):
                  str(tmp_path / "o.json")]) == 2
     assert "the LQG is tuned for rms_centre, sperling_centre or sperling_worst" in \
         capsys.readouterr().err
+
+
+def test_controllers_tuned_side_by_side_equal_those_tuned_alone():
+    # SAT and SAIB run in two processes when both are asked for; each search is one BLAS
+    # thread either way, so the designs are the same to the bit
+    config = parse_config(SMALL)
+    both = tune_study(config, ["SAT", "SAIB"])["devices"]
+    for name in ("SAT", "SAIB"):
+        alone = tune_study(config, [name])["devices"][name]
+        assert both[name]["weights"] == alone["weights"], name
+        assert both[name]["objective"] == alone["objective"], name
