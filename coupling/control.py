@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import ControlError, check_plant, check_shape
 from .controllability import (
     controllability_matrix,
     controllable_subspace,
@@ -31,15 +32,7 @@ from .controllability import (
     is_stabilisable,
     uncontrollable_eigenvalues,
 )
-from .riccati import (
-    GAIN_RTOL,
-    WEIGHT_RTOL,
-    ControlError,
-    _care,
-    _plant,
-    check_shape,
-    riccati_residual,
-)
+from .riccati import GAIN_RTOL, WEIGHT_RTOL, care, riccati_residual
 from .semi_active import clip_semi_active, power_injection_share, realisable_force
 
 __all__ = [
@@ -165,12 +158,12 @@ def lqr(A, B, Q, R, N=None, *, gain_rtol=GAIN_RTOL):
         of stable ones not n, or :math:`H - i\omega I` singular to rounding), a closed loop
         not Hurwitz; relative residual above 1e-8.
     """
-    A, B = _plant(A, B)
+    A, B = check_plant(A, B)
     n, m = B.shape
     Q = check_shape(Q, (n, n), "Q")
     R = check_shape(R, (m, m), "R")
     N = np.zeros((n, m)) if N is None else check_shape(N, (n, m), "N")
-    return _care(A, B, Q, R, N, _LQR_NAMES, gain_rtol)
+    return care(A, B, Q, R, N, _LQR_NAMES, gain_rtol)
 
 
 def kalman_gain(A, G, C, W, V, H=None):
@@ -212,7 +205,7 @@ def kalman_gain(A, G, C, W, V, H=None):
     W = check_shape(W, (q, q), "W")
     V = check_shape(V, (p, p), "V")
     H = np.zeros((q, p)) if H is None else check_shape(H, (q, p), "H")
-    K, P, _ = _care(A.T, C.T, G @ W @ G.T, V, G @ H, _KALMAN_NAMES)
+    K, P, _ = care(A.T, C.T, G @ W @ G.T, V, G @ H, _KALMAN_NAMES)
     return K.T, P
 
 
@@ -245,7 +238,7 @@ def lqg(A, B, G, C, D, Q, R, N, W, V, H=None):
     """
     K, _, _ = lqr(A, B, Q, R, N)
     L, _ = kalman_gain(A, G, C, W, V, H)
-    A, B = _plant(A, B)
+    A, B = check_plant(A, B)
     C = check_shape(C, (None, A.shape[0]), "C")
     D = check_shape(D, (C.shape[0], B.shape[1]), "D")
     A_c = A - B @ K - L @ C + L @ D @ K
@@ -280,7 +273,7 @@ def closed_loop(A, B, G, C, D, controller):
     Returns a :class:`ClosedLoop`; with an :class:`LQGController` its eigenvalues are
     ``eig(A - B K)`` and ``eig(A - L C)`` (separation principle).
     """
-    A, B = _plant(A, B)
+    A, B = check_plant(A, B)
     n, m = B.shape
     G = check_shape(G, (n, None), "G")
     C = check_shape(C, (None, n), "C")

@@ -8,8 +8,8 @@ like :math:`\|A\|^k`, so its numerical rank is unreliable.
 
 Conventions: A is (n, n) in 1/s, B is (n, m); the rank tolerance is relative to
 :math:`\|A\|_F`, default ``10 n eps`` (as MATLAB's ``ctrbf``); B is scaled to the norm of A
-first. Shapes are checked by :func:`coupling.riccati.check_shape` (errors are
-:class:`~coupling.riccati.ControlError`).
+first. Shapes are checked by :func:`coupling.checks.check_shape` (errors are
+:class:`~coupling.checks.ControlError`).
 
 Validation (tests/test_controllability.py): diag(-1, ..., -20) with one input is controllable
 although its Kalman matrix (condition ~1e26) has numerical rank ~7; two identical oscillators
@@ -20,7 +20,7 @@ with one input have a 2-dimensional controllable subspace and the other copy's e
 
 import numpy as np
 
-from .riccati import _plant
+from .checks import check_plant
 
 __all__ = [
     "controllability_matrix", "controllable_subspace", "is_controllable",
@@ -32,7 +32,7 @@ _EPS = np.finfo(float).eps
 
 def controllability_matrix(A, B):
     """Kalman matrix ``[B, A B, ..., A^(n-1) B]``, (n, n m); badly scaled, see is_controllable."""
-    A, B = _plant(A, B)
+    A, B = check_plant(A, B)
     blocks = [B]
     for _ in range(A.shape[0] - 1):
         blocks.append(A @ blocks[-1])
@@ -64,7 +64,7 @@ def controllable_subspace(A, B, tol=None):
     A_s : (n, n) float
         :math:`U^T A U`; ``A_s[n_c:, n_c:]`` holds the uncontrollable dynamics.
     """
-    A, B = _plant(A, B)
+    A, B = check_plant(A, B)
     n = A.shape[0]
     scale = max(np.linalg.norm(A), np.linalg.norm(B), np.finfo(float).tiny)
     tol = 10.0 * n * _EPS if tol is None else float(tol)

@@ -202,7 +202,7 @@ def output_rms(responses, track_psds, omega, convention="physical"):
     responses : (n_s, n_f, n_y) or (n_f, n_y) complex
         Outputs per m of track amplitude.
     track_psds : (n_s, n_f) or (n_f,) float, m^2/(rad/s)
-        Track PSD at the first wheelset, in the convention (studies.ride.track_input_psd).
+        Track PSD at the first wheelset, in the convention (coupling.spectral.track_input_psd).
     omega : (n_f,) float, rad/s
     convention : {"physical", "paper"}
     """

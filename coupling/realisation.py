@@ -34,9 +34,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .checks import ControlError
 from .comfort import sperling_index_from_psd
 from .pseudo_excitation import pseudo_excitation_psd
-from .riccati import ControlError
 from .semi_active import check_ranges, power_injection_share
 from .simulate import simulate, simulate_semi_active, wheelset_inputs
 from .spectral import check_spectrum, line_widths

@@ -1,6 +1,6 @@
 r"""Continuous algebraic Riccati equation (CARE): the solver behind ``lqr`` and ``kalman_gain``.
 
-:func:`_care` returns the stabilising solution S of
+:func:`care` returns the stabilising solution S of
 
 .. math:: A^T S + S A - (S B + N) R^{-1} (B^T S + N^T) + Q = 0,\quad K = R^{-1} (B^T S + N^T),
 
@@ -20,11 +20,8 @@ relative residual at most ``RESIDUAL_RTOL``; estimated relative rounding error o
 ``GAIN_RTOL``; closed loop Hurwitz. :func:`_no_solution` names unstabilisable modes if any.
 
 :func:`riccati_residual` is the relative residual the solver accepts, public so that a caller
-can report it. This module also defines :class:`ControlError` and :func:`check_shape`, used by
-every control module: it sits at the bottom of their imports (``controllability``,
-``semi_active`` and ``control`` import from it), and :mod:`coupling.control` re-exports them.
-The one import the other way (``uncontrollable_eigenvalues`` in :func:`_no_solution`) is made
-at call time.
+can report it. :class:`ControlError` and :func:`check_shape` come from :mod:`coupling.checks`,
+the bottom of every control module's imports (re-exported here and by :mod:`coupling.control`).
 
 Validation (tests/test_control.py): scalar, double-integrator and Kalman closed forms to 1e-12
 (observed 2e-15), agreement with scipy's QZ solver, Riccati residual < 1e-8 on seeded 20-state
@@ -35,7 +32,10 @@ states takes 0.8-0.9 ms (Wang et al. 2022 model).
 import numpy as np
 import scipy.linalg as sl
 
-__all__ = ["ControlError", "check_shape", "riccati_residual"]
+from .checks import ControlError, check_plant, check_shape
+from .controllability import uncontrollable_eigenvalues
+
+__all__ = ["ControlError", "care", "check_shape", "riccati_residual"]
 
 _EPS = np.finfo(float).eps
 RESIDUAL_RTOL = 1e-8  # relative Riccati residual above which a solution is rejected
@@ -45,31 +45,6 @@ WEIGHT_RTOL = 1e-10  # Q - N R^-1 N^T may be negative by this much (relative): r
 AXIS_MARGIN = 100.0 * np.sqrt(_EPS)  # x ||H||: rounding splits an axis pair by ~ sqrt(eps)||H||
 SINGULAR_RTOL = 1e3 * _EPS  # x dim ||H||: H - i w I singular to rounding (see _axis_test)
 ZERO_RTOL = 1e3 * _EPS  # x (n + m): zero-cost equilibrium, rounding only (see _zero_at_origin)
-
-
-class ControlError(ValueError):
-    """A control design is impossible or numerically meaningless; the message says why."""
-
-
-def check_shape(M, shape, name):
-    """Return ``M`` as a float array after checking its shape (``None`` matches any size).
-
-    Raises ``ControlError("B: expected shape (8, 1), got (8, 2)")``; non-finite entries are
-    errors too.
-    """
-    M = np.asarray(M, dtype=float)
-    if M.ndim != len(shape) or any(s not in (None, t) for s, t in zip(shape, M.shape, strict=True)):
-        want = tuple("any" if s is None else s for s in shape)
-        raise ControlError(f"{name}: expected shape {want}, got {M.shape}".replace("'", ""))
-    if not np.all(np.isfinite(M)):
-        raise ControlError(f"{name}: contains inf or nan")
-    return M
-
-
-def _plant(A, B):
-    A = check_shape(A, (None, None), "A")
-    n = A.shape[0]
-    return check_shape(A, (n, n), "A"), check_shape(B, (n, None), "B")
 
 
 def _symmetric_pd(R, name):
@@ -84,7 +59,7 @@ def _symmetric_pd(R, name):
     return w[0]
 
 
-def _care(A, B, Q, R, N, names, gain_rtol=GAIN_RTOL):
+def care(A, B, Q, R, N, names, gain_rtol=GAIN_RTOL):
     """Stabilising CARE solution, gain and closed-loop eigenvalues, with all checks."""
     n, m = B.shape
     r_min = _symmetric_pd(R, names["R"])
@@ -225,7 +200,7 @@ def _newton_step(A, B, Q, R, N, S):
 
 
 def riccati_residual(A, B, Q, R, N, S):
-    r"""Relative residual of the LQR Riccati equation at S (what :func:`_care` accepts to 1e-8).
+    r"""Relative residual of the LQR Riccati equation at S (what :func:`care` accepts to 1e-8).
 
     .. math:: \frac{\|A^T S + S A - (S B + N) R^{-1} (B^T S + N^T) + Q\|_F}
               {2 \|S A\|_F + \|(S B + N) R^{-1} (B^T S + N^T)\|_F + \|Q\|_F}
@@ -243,7 +218,7 @@ def riccati_residual(A, B, Q, R, N, S):
     -------
     float
     """
-    A, B = _plant(A, B)
+    A, B = check_plant(A, B)
     n, m = B.shape
     return _residual(A, B, check_shape(Q, (n, n), "Q"), check_shape(N, (n, m), "N"),
                      check_shape(S, (n, n), "S"), check_shape(R, (m, m), "R"))
@@ -260,8 +235,6 @@ def _residual(A, B, Q, N, S, R):
 
 def _no_solution(A, B, reason, names):
     """Raise the no-stabilising-solution error, naming unstabilisable modes if any."""
-    from .controllability import uncontrollable_eigenvalues  # at call time: it imports this module
-
     bad = [lam for lam in uncontrollable_eigenvalues(A, B) if lam.real >= 0.0]
     why = (f"{names['pair']}: eigenvalues {np.round(bad, 6)}" if bad else
            "the weighted system has an invariant zero on the imaginary axis (to rounding): a "

@@ -11,7 +11,7 @@ is the interval both clip to.
 Sign convention of every device force: ``force`` is the force the device applies to body 1
 (the carbody) in +z, ``relative_velocity`` is :math:`v_1 - v_2` (carbody attachment minus the
 other end), so a passive damper gives ``force = -c * relative_velocity``. Arrays are
-``(n_samples,)``; mismatched shapes or no samples raise :class:`~coupling.riccati.ControlError`.
+``(n_samples,)``; mismatched shapes or no samples raise :class:`~coupling.checks.ControlError`.
 
 Validation (tests/test_semi_active.py): a passive damper has share 0 and an anti-damper share
 1; a sinusoidal force in quadrature with the velocity has share 1/2 within 2/n; the clipped
@@ -23,7 +23,7 @@ acceleration does not depend on the force.
 
 import numpy as np
 
-from .riccati import ControlError
+from .checks import ControlError
 
 __all__ = [
     "check_ranges",

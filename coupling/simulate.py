@@ -25,7 +25,7 @@ import numpy as np
 import scipy.linalg
 import scipy.signal
 
-from .riccati import ControlError
+from .checks import ControlError
 from .semi_active import check_ranges, solve_realisable_force
 
 __all__ = [

@@ -23,7 +23,8 @@ sine (Wang et al. 2022, eq. (22), :math:`a_k^2 = c\,S_k\,\Delta\omega_k`):
 
 import numpy as np
 
-__all__ = ["PSD_CONVENTIONS", "line_amplitudes", "line_widths", "rms_from_psd"]
+__all__ = ["PSD_CONVENTIONS", "frequency_grid", "line_amplitudes", "line_widths", "rms_from_psd",
+           "track_input_psd"]
 
 # a_k^2 = c S(omega_k) d omega_k: 2 for a one-sided PSD, 4 as printed in Wang et al. 2022
 # eq. (22) (right only for a two-sided PSD S_2 = S / 2).
@@ -99,7 +100,7 @@ def line_widths(omega):
 
     Cells are bounded half-way between neighbouring samples; the first and last cells are
     symmetric about their sample. For equal intervals with the samples at their midpoints
-    (:func:`studies.ride.frequency_grid`) every width is the interval, and
+    (:func:`frequency_grid`) every width is the interval, and
     :math:`\sum_k w_k g_k` is the midpoint rule over the band. The widths are also the line
     widths of the discrete Sperling form (Wang et al. 2022, eq. (22)).
 
@@ -161,3 +162,27 @@ def line_amplitudes(omega, psd, convention="physical"):
     omega, psd = check_spectrum(omega, psd)
     w = line_widths(omega)
     return np.sqrt(c * psd * (w if psd.ndim == 1 else w[:, None]))
+
+
+def frequency_grid(band_hz, lines):
+    """Midpoints (rad/s) of ``lines`` equal intervals over ``band_hz`` and the spacing."""
+    low, high = 2 * np.pi * np.asarray(band_hz, float)
+    if not 0.0 < low < high:
+        raise ValueError(f"band_hz must be [low, high] with 0 < low < high, got {band_hz}")
+    if lines < 1:
+        raise ValueError(f"lines must be >= 1, got {lines}")
+    d_omega = (high - low) / lines
+    return low + d_omega * (np.arange(lines) + 0.5), d_omega
+
+
+def track_input_psd(spectrum, omega, speed, convention="physical"):
+    """Temporal track PSD at the first wheelset, m^2/(rad/s), in the chosen convention.
+
+    ``"paper"``: 2 pi times the physical one (Wang et al. 2022 as printed, docs/papers.md).
+    ``spectrum`` is a coupling.track.TrackSpectrum; ``speed`` in m/s.
+    """
+    if convention not in PSD_CONVENTIONS:
+        raise ValueError(f"convention must be one of {tuple(PSD_CONVENTIONS)}, got "
+                         f"{convention!r}")
+    psd = spectrum.temporal_psd(omega, speed)
+    return 2.0 * np.pi * psd if convention == "paper" else psd

@@ -27,15 +27,12 @@ import sys
 import yaml
 
 from . import __version__
-from .config import ConfigError, config_to_dict, load_config
+from .config import config_to_dict, load_config
+from .errors import ConfigError, UserError
 from .io import write_json_atomic
 from .modes import format_modes_table, modal_analysis, modes_summary
 
-__all__ = ["main"]
-
-
-class UserError(Exception):
-    """An error caused by the user's input: reported in one line, exit status 2."""
+__all__ = ["UserError", "main"]
 
 
 def _report(text, data, json_path):
@@ -135,7 +132,7 @@ def _with_reduction(config, **changes):
 
 
 def _ride(args):
-    from .ride import comfort_summary, format_comfort
+    from .ride_summary import comfort_summary, format_comfort
 
     summary = comfort_summary(load_config(args.config))
     _report(format_comfort(summary), summary, args.json)

@@ -39,6 +39,7 @@ from .schema import (
     _nonnegative,
     _one_of,
     _positive,
+    config_path,
 )
 from .shell_config import SHELL_SPECS, MeshConfig, ShellConfig
 from .sweep_config import SWEEP_SPECS, SweepConfig
@@ -426,14 +427,6 @@ def source_label(source: str) -> str:
     if path.suffix in (".yaml", ".yml") and path.parent.resolve() == DEFAULTS_DIR.resolve():
         return f"built-in {path.stem}"
     return path.name if path.suffix else str(source)
-
-
-def config_path(config: Config, name: str) -> Path:
-    """A file named in the config: relative to the config file's folder (or the working one)."""
-    if Path(name).is_absolute():
-        return Path(name)
-    base = Path(config.source).parent if Path(config.source).is_file() else Path.cwd()
-    return base / name
 
 
 def config_to_dict(config: Config) -> dict:

@@ -8,11 +8,11 @@ closed-form beam or the reduced FE body of ``vehicle.carbody.modes: fe``):
 - ``SAT``, ``SAIB``: PT and PIB with Wang et al. 2022's LQR force across the device, the paper's
   weights of the nearest of its speeds (Tables 2 and 4) on the outputs of its eq. (26) (the
   rigid-body bounce z_b'', the rigid-body-mode coordinate at the centre of mass on any carbody,
-  theta_b'' and z_3''; studies.papers.lqr_device_plant), in the LQR form with the cross term
+  theta_b'' and z_3''; coupling.device_lqr.lqr_device_plant), in the LQR form with the cross term
   and a force weight of 1e-9 1/N^2 (the LQG's: 1 m/s^2 is worth about 30 kN); the weights were
   tuned for the paper's two-mode body, so on another carbody they are a starting point, not an
   optimum (a design that fails the Riccati-residual or stability check of
-  studies.papers.lqr_device_design is reported as failed);
+  coupling.device_lqr.lqr_device_design is reported as failed);
 - ``LQG``: Khadanga and Lee's active secondary suspension (LQG, the weights of
   studies.papers.khadanga) on the passive PIB vehicle, designed on the configured track (an
   FRA spectrum with Khadanga and Lee's Omega_r = 0.0206 rad/m, as its shaping filter needs);
@@ -27,10 +27,12 @@ import dataclasses
 import numpy as np
 
 from coupling.control import ControlError, lqg, output_weights
+from coupling.device_lqr import lqr_device_gain
 from coupling.parameters import Device
 from coupling.pseudo_excitation import output_covariance, transmissibility
 from coupling.realisation import realised_ride
 from coupling.semi_active import gaussian_power_statistics
+from coupling.spectral import frequency_grid
 from coupling.state_space import (
     acceleration,
     controller_gain,
@@ -51,9 +53,8 @@ from .papers import (
     PT_DEVICE,
     WANG2022,
     lqg_outputs,
-    lqr_device_gain,
 )
-from .ride import frequency_grid, ride_study
+from .ride import ride_study
 from .vehicle_model import build_vehicle, configured_devices
 
 __all__ = ["DEVICES", "KINDS", "LqgLoop", "device_ride", "device_systems", "output_points",

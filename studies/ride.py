@@ -23,10 +23,8 @@ import numpy as np
 
 from coupling.comfort import comfort_index_vertical, sperling_index_from_psd
 from coupling.pseudo_excitation import pseudo_excitation_psd
-from coupling.spectral import rms_from_psd
+from coupling.spectral import frequency_grid, rms_from_psd, track_input_psd
 from coupling.track import track_spectrum
-
-from .config import source_label
 
 __all__ = ["RideResult", "frequency_grid", "track_input_psd", "track_inputs", "ride_study",
            "CONVENTIONS"]
@@ -64,25 +62,6 @@ class RideResult:
     outputs: tuple
     acceleration_outputs: tuple
     convention: str
-
-
-def frequency_grid(band_hz, lines):
-    """Midpoints (rad/s) of ``lines`` equal intervals over ``band_hz`` and the spacing."""
-    low, high = 2 * np.pi * np.asarray(band_hz, float)
-    if not 0.0 < low < high:
-        raise ValueError(f"band_hz must be [low, high] with 0 < low < high, got {band_hz}")
-    if lines < 1:
-        raise ValueError(f"lines must be >= 1, got {lines}")
-    d_omega = (high - low) / lines
-    return low + d_omega * (np.arange(lines) + 0.5), d_omega
-
-
-def track_input_psd(spectrum, omega, speed, convention="physical"):
-    """Temporal track PSD at the first wheelset, m^2/(rad/s), in the chosen convention."""
-    if convention not in CONVENTIONS:
-        raise ValueError(f"convention must be one of {CONVENTIONS}, got {convention!r}")
-    psd = spectrum.temporal_psd(omega, speed)
-    return 2.0 * np.pi * psd if convention == "paper" else psd
 
 
 def track_inputs(config, wheelset_x, speeds_kmh):
@@ -166,53 +145,3 @@ def ride_study(system, wheelset_x, spectrum, speeds_kmh, band_hz=(0.3, 100.0), l
         acceleration_outputs=accelerations,
         convention=convention,
     )
-
-
-def comfort_summary(config):
-    """RMS, Sperling and EN 12299 comfort at the body centre and over each bogie, per speed.
-
-    The configured vehicle (studies.devices, variant ``configured``); with
-    ``vehicle.carbody.modes: fe`` the FE body is reduced (or read) once.
-
-    Parameters
-    ----------
-    config : studies.config.Config
-
-    Returns
-    -------
-    dict
-        JSON-ready: ``speeds_kmh``, ``points`` (names and x), ``rms_mps2``, ``sperling``,
-        ``comfort_nmv`` (speed x point), the carbody's modes.
-    """
-    from .devices import device_ride
-    from .reduce import fe_reduced_body
-    from .vehicle_model import build_vehicle
-
-    reduced = fe_reduced_body(config) if config.vehicle.carbody.modes == "fe" else None
-    body = build_vehicle(config, reduced=reduced).carbody
-    ride = device_ride(config, "configured", reduced=reduced)
-    return {
-        "schema": "carbody.ride/1", "source": source_label(config.source),
-        "carbody_modes": config.vehicle.carbody.modes, "convention": config.response.convention,
-        "spectrum": config.track.spectrum,
-        **{k: ride[k] for k in ("speeds_kmh", "points", "rms_mps2", "sperling", "comfort_nmv")},
-        "modes": [{"frequency_hz": float(w / (2 * np.pi)), "damping_ratio": float(z),
-                   "label": str(label)} for w, z, label in
-                  zip(body.omega, body.damping_ratios, body.labels or [""] * body.n_modes,
-                      strict=True)],
-    }
-
-
-def format_comfort(summary):
-    """Plain-text table of :func:`comfort_summary`."""
-    names = [p["name"] for p in summary["points"]]
-    lines = [f"Ride on {summary['spectrum']} ({summary['convention']} convention), carbody "
-             f"modes: {summary['carbody_modes']} ({len(summary['modes'])} elastic)",
-             f"{'km/h':>6}  " + "  ".join(f"{'RMS ' + n:>18}" for n in names) + "  "
-             + "  ".join(f"{'Wz ' + n:>16}" for n in names)]
-    for k, v in enumerate(summary["speeds_kmh"]):
-        rms = "  ".join(f"{a:18.4f}" for a in summary["rms_mps2"][k])
-        wz = "  ".join(f"{w:16.3f}" for w in summary["sperling"][k])
-        lines.append(f"{v:6.0f}  {rms}  {wz}")
-    lines.append("RMS vertical acceleration in m/s^2; Wz: Sperling ride index")
-    return "\n".join(lines)

@@ -1,4 +1,4 @@
-"""Building blocks of the YAML validation: the error, value converters, range checks, fields.
+"""Building blocks of the YAML validation: value converters, range checks, fields.
 
 Shared by :mod:`studies.config` (the carbody) and :mod:`studies.vehicle_config` (the vehicle,
 track and response); one walker in :mod:`studies.config` applies them.
@@ -11,13 +11,23 @@ import numbers
 import reprlib
 from collections.abc import Callable
 from dataclasses import MISSING, dataclass
+from pathlib import Path
 from typing import Any
 
-__all__ = ["ConfigError"]
+from .errors import ConfigError
+
+__all__ = ["ConfigError", "config_path"]
 
 
-class ConfigError(Exception):
-    """Invalid configuration; the message is one line, ``<key path>: <problem>, got <value>``."""
+def config_path(config, name: str) -> Path:
+    """A file named in a config: relative to the config file's folder (or the working one).
+
+    ``config`` is a studies.config.Config (only its ``source`` is read).
+    """
+    if Path(name).is_absolute():
+        return Path(name)
+    base = Path(config.source).parent if Path(config.source).is_file() else Path.cwd()
+    return base / name
 
 
 # ---------------------------------------------------------------- messages and value converters

@@ -17,7 +17,7 @@ import numpy as np
 
 from fem.properties import ShellSection, box_frame_section, plate_section
 
-from .config import ConfigError, config_path
+from .schema import ConfigError, config_path
 from .shell_config import PANEL_GROUPS
 
 __all__ = ["shell_sections", "build_shell_model", "build_mesh_model", "mesh_body_length",

@@ -36,6 +36,7 @@ from .config import (
     source_label,
 )
 from .devices import VARIANTS, device_ride
+from .errors import UserError
 from .executor import executor
 from .io import write_json_atomic
 from .vehicle_model import build_vehicle
@@ -365,8 +366,6 @@ def _assemble(config, keys, results, description, seconds, resumed):
 # ---------------------------------------------------------------- command line
 def sweep_command(args):
     """``carbody sweep CONFIG --json OUT [--scheduler ADDRESS] [--workers N]``."""
-    from .cli import UserError
-
     if args.workers is not None and args.workers < 1:
         raise UserError(f"--workers: must be >= 1, got {args.workers}")
     config = load_config(args.config)

@@ -33,6 +33,7 @@ from coupling.state_space import (
 
 from .config import ConfigError, load_config, source_label
 from .devices import output_points, paper_weights, variant_device
+from .errors import UserError
 from .executor import executor
 from .io import write_json_atomic
 from .papers import PT_DEVICE
@@ -253,7 +254,6 @@ def format_designs(result):
 
 def tune_command(args):
     """``carbody tune [CONFIG] [--device NAME ...] [--objective NAME] --json OUT``."""
-    from .cli import UserError
     from .config import builtin_config
 
     config = load_config(args.config) if args.config else builtin_config(DEFAULT_CONFIG)

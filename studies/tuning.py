@@ -2,10 +2,10 @@
 
 Two searches of the same objective:
 
-- :func:`tune_device_weights`: the paper's particle swarm (80 x 300) at one speed, on the
-  matrices of a vehicle. :class:`DeviceWeightsObjective` is picklable, so the swarm's particles
-  can be evaluated by any executor's ``map`` (studies.executor: local processes or a Dask
-  cluster) with the same result;
+- :func:`tune_device_weights` (of coupling.lqr_tuning, re-exported here): the paper's particle
+  swarm (80 x 300) at one speed, on the matrices of a vehicle. :class:`DeviceWeightsObjective`
+  is picklable, so the swarm's particles can be evaluated by any executor's ``map``
+  (studies.executor: local processes or a Dask cluster) with the same result;
 - :func:`tune_lqr`: the fast global-start-plus-Nelder-Mead search of
   :func:`coupling.lqr_tuning.tune_lqr_weights` at every speed of a configuration, for the SAT
   or SAIB variant of studies.devices on the configured body (beam or FE), JSON-ready;
@@ -16,19 +16,20 @@ Two searches of the same objective:
 import numpy as np
 
 from coupling.control import ControlError
+from coupling.device_lqr import LQR_OUTPUTS, lqr_device_plant
 from coupling.device_tuning import OBJECTIVE_KINDS, ride_objective
-from coupling.lqr_tuning import feedback_responses, tune_lqr_weights
-from coupling.pseudo_excitation import feedback_response
-from coupling.spectral import rms_from_psd
+from coupling.lqr_tuning import (
+    DeviceWeightsObjective,
+    feedback_responses,
+    tune_device_weights,
+    tune_lqr_weights,
+)
 from coupling.state_space import acceleration, vehicle_state_space
-from coupling.swarm import particle_swarm
-from coupling.track import track_spectrum
 from coupling.vehicle import vehicle_matrices
 
 from .config import ConfigError
 from .devices import FORCE_WEIGHT, output_points, paper_weights, variant_device
-from .papers import LQR_OUTPUTS, lqr_device_gain, lqr_device_plant
-from .ride import frequency_grid, track_input_psd, track_inputs
+from .ride import track_inputs
 from .vehicle_model import build_vehicle
 
 __all__ = [
@@ -41,67 +42,12 @@ __all__ = [
 ]
 
 
-class DeviceWeightsObjective:
-    """Wang et al. 2022's eq. (37) for LQR weights (q1, q2, q3): picklable, for any executor's map.
-
-    The sum over the outputs of eq. (26) (z_b'' of the rigid-body bounce, theta_b'', z_3'', the
-    rows of :data:`studies.papers.LQR_OUTPUTS`) of the closed-loop RMS over the passive (no
-    force) RMS; a design the LQR refuses (:func:`studies.papers.lqr_device_design`) is
-    infinitely bad.
-    """
-
-    def __init__(self, plant, responses, omega, track_psd, form, input_weight):
-        self.plant, self.responses = plant, responses
-        self.omega, self.track_psd = omega, track_psd
-        self.form, self.input_weight = form, input_weight
-        self.reference = self.rms(responses.Y_track)
-
-    def rms(self, outputs):
-        """RMS of the first three outputs, from responses per unit track amplitude."""
-        return rms_from_psd(self.omega, np.abs(outputs[:, :3]) ** 2 * self.track_psd[:, None])
-
-    def __call__(self, weights):
-        """The objective at ``weights`` (q1, q2, q3); ``inf`` for a failed design."""
-        try:
-            gain = lqr_device_gain(None, weights, self.form, self.input_weight, self.plant)
-        except ControlError:
-            return np.inf
-        return float(np.sum(self.rms(self.responses.closed_loop(gain)) / self.reference))
-
-
-def tune_device_weights(matrices, kmh, form="correct", input_weight=1e-12, n_particles=80,
-                        n_iterations=300, seed=0, convention="physical", spectrum=None,
-                        map=None):
-    """Particle-swarm tuning of Wang et al. 2022's LQR weights (q1, q2, q3) at one speed.
-
-    Wang et al. 2022 section 3: 80 particles, 300 iterations, inertia 0.58, acceleration 1.52, each
-    weight between 1e-6 and 1e6 searched in log scale; the objective is its eq. (37)
-    (:class:`DeviceWeightsObjective`). ``map`` evaluates the particles of an iteration, e.g.
-    ``ex.map`` of a studies.executor: local processes or a Dask cluster, same result.
-
-    Returns
-    -------
-    coupling.swarm.SwarmResult
-    """
-    spectrum = spectrum or track_spectrum("german_low")
-    plant = lqr_device_plant(matrices)
-    x = matrices.vehicle.wheelset_x
-    v = kmh / 3.6
-    omega, _ = frequency_grid((0.3, 100.0), 2500)
-    S = track_input_psd(spectrum, omega, v, convention)
-    objective = DeviceWeightsObjective(plant, feedback_response(plant, omega, (x - x[0]) / v),
-                                       omega, S, form, input_weight)
-    return particle_swarm(objective, [1e-6] * 3, [1e6] * 3, n_particles=n_particles,
-                          n_iterations=n_iterations, inertia=0.58, acceleration=1.52,
-                          log_scale=True, seed=seed, map=map)
-
-
 def lqr_tuning_plant(config, name, reduced=None, device=None, ride_outputs=False):
     """The LQR plant of studies.devices' SAT or SAIB variant on the configured carbody.
 
     SAT: Wang et al. 2022's passive traditional device (PT) at the configured device's position
     and mass; SAIB: the configured device; ``device`` (a coupling.parameters.Device) replaces
-    either, e.g. a tuned passive design. Outputs of eq. (26) (studies.papers.lqr_device_plant),
+    either, e.g. a tuned passive design. Outputs of eq. (26) (coupling.device_lqr.lqr_device_plant),
     then with ``ride_outputs`` the accelerations at the rated points
     (studies.devices.output_points).
 

@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from .config import source_label
+from .errors import UserError
 from .viewer_geometry import (
     VIRIDIS,
     beam_box_surface,
@@ -37,7 +38,7 @@ from .viewer_geometry import (
     split_quads,
     vertex_displacements,
 )
-from .viewer_page import page_html, write_html
+from .viewer_page import pack_commands, page_html, write_html
 from .viewer_server import LiveServer, serve
 
 __all__ = [
@@ -67,7 +68,6 @@ CAMERA_DIRECTION = np.array([0.35, 0.3, 0.89])   # in meshcat's camera frame (x,
 
 
 def _user_error(message):
-    from .cli import UserError  # lazily: cli imports this module's command
 
     return UserError(message)
 
@@ -342,13 +342,6 @@ def scene_commands(surface, morphs, colours, info):
                        (light, "distance", 0.0)]
     return [{"type": "set_object", "path": BODY_PATH, "object": body}] + [
         {"type": "set_property", "path": p, "property": k, "value": v} for p, k, v in properties]
-
-
-def pack_commands(commands):
-    """Encode each lowered command with msgpack, as meshcat sends it: list of bytes."""
-    import umsgpack
-
-    return [umsgpack.packb(c) for c in commands]
 
 
 # ---------------------------------------------------------------- the command

@@ -11,7 +11,7 @@ from base64 import b64encode
 from pathlib import Path
 from string import Template
 
-__all__ = ["page_html", "write_html"]
+__all__ = ["pack_commands", "page_html", "write_html"]
 
 
 _STYLE = """body{margin:0;background:#fff;font:13px/1.35 system-ui,sans-serif}
@@ -178,3 +178,10 @@ def write_html(path, title, packed):
     from reduction.export import write_bytes_atomic
 
     write_bytes_atomic(path, page_html(title, packed).encode("utf-8"))
+
+
+def pack_commands(commands):
+    """Encode each lowered command with msgpack, as meshcat sends it: list of bytes."""
+    import umsgpack
+
+    return [umsgpack.packb(c) for c in commands]

@@ -10,7 +10,8 @@ child process is started.
 import logging
 import signal
 
-from .viewer_page import page_html
+from .errors import UserError
+from .viewer_page import pack_commands, page_html
 
 __all__ = ["LiveServer", "serve"]
 
@@ -18,14 +19,10 @@ log = logging.getLogger(__name__)
 
 
 def _user_error(message):
-    from .cli import UserError  # imported here: the CLI imports this module lazily
-
     return UserError(message)
 
 
 def _pack(commands):
-    from .viewer import pack_commands
-
     return pack_commands(commands)
 
 
