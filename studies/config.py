@@ -5,7 +5,7 @@ every omitted key with the default of the built-in Khadanga and Lee body (``stud
 khadanga_beam.yaml``). Every problem is one :class:`ConfigError` whose message names the key path,
 what is wrong and the offending value, e.g. ``carbody.beam.EI_vertical: must be > 0, got -1``.
 
-Validation is table driven: ``_SPECS`` lists, per dataclass, each YAML key with its kind and its
+Validation is table driven: ``SPECS`` lists, per dataclass, each YAML key with its kind and its
 range check; one walker (``_build``) applies the table at every level, and ``_check_across``
 applies the few rules that relate two keys (stations within the length, increasing stations,
 number of modes against the number of DOFs). See docs/config.md for every key.
@@ -29,17 +29,17 @@ from fem.carbody import THEORIES, PointMass
 
 from .reduction_config import REDUCTION_SPECS, ReductionConfig
 from .schema import (
-    _CONVERTERS,
+    CONVERTERS,
     Check,
     ConfigError,
-    _between,
-    _fail,
-    _Field,
-    _join,
-    _nonnegative,
-    _one_of,
-    _positive,
+    Field,
+    between,
     config_path,
+    fail,
+    join_key,
+    nonnegative,
+    one_of,
+    positive,
 )
 from .shell_config import SHELL_SPECS, MeshConfig, ShellConfig
 from .sweep_config import SWEEP_SPECS, SweepConfig
@@ -154,47 +154,47 @@ class Config:
 
 # ---------------------------------------------------------------- the table
 _PROPERTY_CHECKS: dict[str, Check] = {
-    key: (_nonnegative if key.startswith("rotary") else _positive) for key in PROPERTY_KEYS
+    key: (nonnegative if key.startswith("rotary") else positive) for key in PROPERTY_KEYS
 }
 _BOX_DEFAULT = ("rotary_inertia_vertical", "rotary_inertia_lateral", "polar_inertia")
 
-_SPECS: dict[type, tuple[_Field, ...]] = {
+SPECS: dict[type, tuple[Field, ...]] = {
     SectionStation: (
-        _Field("x", "float"),
-        *(_Field(k, "float", _PROPERTY_CHECKS[k], optional=True) for k in PROPERTY_KEYS),
+        Field("x", "float"),
+        *(Field(k, "float", _PROPERTY_CHECKS[k], optional=True) for k in PROPERTY_KEYS),
     ),
     BeamConfig: (
-        _Field("theory", "str", _one_of(THEORIES)),
-        _Field("elements", "int", _between(1, MAX_ELEMENTS)),
-        *(_Field(k, "float", _PROPERTY_CHECKS[k], optional=k in _BOX_DEFAULT)
+        Field("theory", "str", one_of(THEORIES)),
+        Field("elements", "int", between(1, MAX_ELEMENTS)),
+        *(Field(k, "float", _PROPERTY_CHECKS[k], optional=k in _BOX_DEFAULT)
           for k in PROPERTY_KEYS),
-        _Field("section_width", "float", _positive),
-        _Field("section_height", "float", _positive),
-        _Field("sections", ("list", SectionStation)),
+        Field("section_width", "float", positive),
+        Field("section_height", "float", positive),
+        Field("sections", ("list", SectionStation)),
     ),
     PointMass: (
-        _Field("x", "float"), _Field("mass", "float", _positive), _Field("y", "float"),
-        _Field("z", "float"), _Field("inertia", "triple"), _Field("name", "str"),
-        _Field("patch_radius", "float", _positive),
+        Field("x", "float"), Field("mass", "float", positive), Field("y", "float"),
+        Field("z", "float"), Field("inertia", "triple"), Field("name", "str"),
+        Field("patch_radius", "float", positive),
     ),
     CarbodyConfig: (
-        _Field("length", "float", _positive),
-        _Field("model", "str", _one_of(MODELS, PLANNED_MODELS)),
-        _Field("beam", BeamConfig),
-        _Field("shell", ShellConfig),
-        _Field("mesh", MeshConfig),
-        _Field("point_masses", ("list", PointMass)),
-        _Field("reduction", ReductionConfig),
+        Field("length", "float", positive),
+        Field("model", "str", one_of(MODELS, PLANNED_MODELS)),
+        Field("beam", BeamConfig),
+        Field("shell", ShellConfig),
+        Field("mesh", MeshConfig),
+        Field("point_masses", ("list", PointMass)),
+        Field("reduction", ReductionConfig),
     ),
-    AnalysisConfig: (_Field("n_modes", "int", _between(1, MAX_MODES)),),
+    AnalysisConfig: (Field("n_modes", "int", between(1, MAX_MODES)),),
     Config: (
-        _Field("carbody", CarbodyConfig),
-        _Field("analysis", AnalysisConfig),
-        _Field("vehicle", VehicleConfig),
-        _Field("track", TrackConfig),
-        _Field("response", ResponseConfig),
-        _Field("sweep", SweepConfig),
-        _Field("tuning", TuningConfig),
+        Field("carbody", CarbodyConfig),
+        Field("analysis", AnalysisConfig),
+        Field("vehicle", VehicleConfig),
+        Field("track", TrackConfig),
+        Field("response", ResponseConfig),
+        Field("sweep", SweepConfig),
+        Field("tuning", TuningConfig),
     ),
     **VEHICLE_SPECS,
     **SHELL_SPECS,
@@ -205,7 +205,7 @@ _SPECS: dict[type, tuple[_Field, ...]] = {
 
 
 # ---------------------------------------------------------------- the walker
-def _did_you_mean(word: object, choices: list[str]) -> str:
+def did_you_mean(word: object, choices: list[str]) -> str:
     """``"did you mean 'X'? "`` for the closest choice (case-insensitive), else ``""``."""
     lower = {c.lower(): c for c in choices}
     close = difflib.get_close_matches(str(word).lower(), list(lower), n=1)
@@ -213,11 +213,11 @@ def _did_you_mean(word: object, choices: list[str]) -> str:
 
 
 def _unknown_key(path: str, key: object, allowed: list[str]) -> ConfigError:
-    hint = _did_you_mean(key, allowed)
-    return ConfigError(f"{_join(path, key)}: unknown key; {hint}allowed: {', '.join(allowed)}")
+    hint = did_you_mean(key, allowed)
+    return ConfigError(f"{join_key(path, key)}: unknown key; {hint}allowed: {', '.join(allowed)}")
 
 
-def _value(spec: _Field, raw: Any, path: str) -> Any:
+def _value(spec: Field, raw: Any, path: str) -> Any:
     if raw is None and spec.optional:
         return None
     kind = spec.kind
@@ -225,26 +225,26 @@ def _value(spec: _Field, raw: Any, path: str) -> Any:
         if raw is None:
             return ()
         if not isinstance(raw, list | tuple):
-            raise _fail(path, "must be a list", raw)
+            raise fail(path, "must be a list", raw)
         return tuple(_build(kind[1], item, f"{path}[{i}]") for i, item in enumerate(raw))
     if isinstance(kind, type):
         if hasattr(kind, "from_number") and not isinstance(raw, Mapping | type(None)):
-            return kind.from_number(_CONVERTERS["float"](raw, path), path)
+            return kind.from_number(CONVERTERS["float"](raw, path), path)
         return _build(kind, raw, path)
-    value = _CONVERTERS[kind](raw, path)
+    value = CONVERTERS[kind](raw, path)
     problem = spec.check(value) if spec.check else None
     if problem:
-        raise _fail(path, problem, raw)
+        raise fail(path, problem, raw)
     return value
 
 
 def _build(cls: type, raw: Any, path: str) -> Any:
-    """Check the mapping ``raw`` against ``_SPECS[cls]`` and return a ``cls`` instance."""
+    """Check the mapping ``raw`` against ``SPECS[cls]`` and return a ``cls`` instance."""
     if raw is None:  # ``beam:`` with every line commented out means "all defaults"
         raw = {}
     if not isinstance(raw, Mapping):
-        raise _fail(path, "must be a mapping", raw)
-    specs = _SPECS[cls]
+        raise fail(path, "must be a mapping", raw)
+    specs = SPECS[cls]
     allowed = [s.name for s in specs]
     for key in raw:
         if key not in allowed:
@@ -252,11 +252,11 @@ def _build(cls: type, raw: Any, path: str) -> Any:
     defaults = {f.name: f for f in fields(cls)}
     values = {}
     for spec in specs:
-        key_path = _join(path, spec.name)
+        key_path = join_key(path, spec.name)
         if spec.name in raw:
             values[spec.name] = _value(spec, raw[spec.name], key_path)
         elif defaults[spec.name].default is MISSING:
-            raise _fail(key_path, "required key is missing", dict(raw))
+            raise fail(key_path, "required key is missing", dict(raw))
     return cls(**values)
 
 
@@ -268,18 +268,18 @@ def _check_across(config: Config) -> None:
     for i, station in enumerate(body.beam.sections):
         path = f"carbody.beam.sections[{i}].x"
         if not 0.0 <= station.x <= body.length:
-            raise _fail(path, within, station.x)
+            raise fail(path, within, station.x)
         if previous is not None and station.x <= previous:
-            raise _fail(path, f"must be greater than the previous station's x ({previous!r})",
+            raise fail(path, f"must be greater than the previous station's x ({previous!r})",
                         station.x)
         previous = station.x
     for i, mass in enumerate(body.point_masses):
         if not 0.0 <= mass.x <= body.length:
-            raise _fail(f"carbody.point_masses[{i}].x", within, mass.x)
+            raise fail(f"carbody.point_masses[{i}].x", within, mass.x)
     elements = body.beam.elements
     n_max = 6 * (elements + 1) - 6
     if config.analysis.n_modes > n_max:
-        raise _fail("analysis.n_modes", f"must be <= 6*(elements+1) - 6 = {n_max} "
+        raise fail("analysis.n_modes", f"must be <= 6*(elements+1) - 6 = {n_max} "
                     f"for carbody.beam.elements = {elements}", config.analysis.n_modes)
 
 
@@ -295,17 +295,17 @@ def check_vehicle(config: Config) -> None:
     for i, x in enumerate(vehicle.bogies.positions(length)):
         if not 0.0 <= x <= length:
             path = "vehicle.bogies.x" if vehicle.bogies.x else "vehicle.bogies.semi_spacing"
-            raise _fail(f"{path}[{i}]" if vehicle.bogies.x else path, within, x)
+            raise fail(f"{path}[{i}]" if vehicle.bogies.x else path, within, x)
     for i, device in enumerate(vehicle.devices):
         if not 0.0 <= device.x <= length:
-            raise _fail(f"vehicle.devices[{i}].x", within, device.x)
+            raise fail(f"vehicle.devices[{i}].x", within, device.x)
     modes = vehicle.carbody
     if modes.frequencies_hz is not None and len(modes.frequencies_hz) != modes.n_modes:
-        raise _fail("vehicle.carbody.frequencies_hz",
+        raise fail("vehicle.carbody.frequencies_hz",
                     f"must have one value per mode (vehicle.carbody.n_modes = {modes.n_modes})",
                     list(modes.frequencies_hz))
     if modes.modes == "closed_form" and modes.n_modes and config.carbody.beam.sections:
-        raise _fail("vehicle.carbody.modes", "closed_form needs a uniform beam, but "
+        raise fail("vehicle.carbody.modes", "closed_form needs a uniform beam, but "
                     "carbody.beam.sections is given; use 'rigid' or a uniform beam", modes.modes)
 
 
@@ -331,7 +331,7 @@ def parse_config(data: object, source: str = "<string>") -> Config:
         On the first invalid key or value, naming its key path.
     """
     if not isinstance(data, Mapping):
-        raise _fail(source, "the top level must be a mapping with keys carbody, analysis", data)
+        raise fail(source, "the top level must be a mapping with keys carbody, analysis", data)
     config = dataclasses.replace(_build(Config, data, ""), source=str(source))
     if config.carbody.model == "mesh":  # the length is the mesh's extent along x
         from .shell_model import mesh_body_length
@@ -407,7 +407,7 @@ def builtin_config(name: str) -> Config:
     """
     if name not in BUILTIN_BODIES:
         names = sorted(BUILTIN_BODIES)
-        raise ConfigError(f"unknown built-in body {name!r}; {_did_you_mean(name, names)}"
+        raise ConfigError(f"unknown built-in body {name!r}; {did_you_mean(name, names)}"
                           f"available: {', '.join(names)}")
     return load_config(BUILTIN_BODIES[name])
 
@@ -440,7 +440,7 @@ def config_to_dict(config: Config) -> dict:
 
 def _plain(obj: Any) -> Any:
     if is_dataclass(obj):
-        return {s.name: _plain(getattr(obj, s.name)) for s in _SPECS[type(obj)]}
+        return {s.name: _plain(getattr(obj, s.name)) for s in SPECS[type(obj)]}
     if isinstance(obj, tuple):
         return [_plain(v) for v in obj]
     return obj

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from reduction.basis import DAMPING_KINDS
 
-from .schema import _between, _Field, _nonnegative, _one_of, _positive, _rule
+from .schema import Field, between, nonnegative, one_of, positive, rule
 
 __all__ = ["DampingBandConfig", "DampingConfig", "PointConfig", "ReductionConfig",
            "REDUCTION_SPECS", "SIDES"]
@@ -81,37 +81,37 @@ def _triple(value):
 
 REDUCTION_SPECS = {
     DampingBandConfig: (
-        _Field("up_to_hz", "float", _positive),
-        _Field("ratio", "float", _nonnegative),
+        Field("up_to_hz", "float", positive),
+        Field("ratio", "float", nonnegative),
     ),
     DampingConfig: (
-        _Field("kind", "str", _one_of(DAMPING_KINDS)),
-        _Field("ratio", "float", _between(0.0, 1.0), optional=True),
-        _Field("bands", ("list", DampingBandConfig)),
-        _Field("alpha", "float", _nonnegative),
-        _Field("beta", "float", _nonnegative),
+        Field("kind", "str", one_of(DAMPING_KINDS)),
+        Field("ratio", "float", between(0.0, 1.0), optional=True),
+        Field("bands", ("list", DampingBandConfig)),
+        Field("alpha", "float", nonnegative),
+        Field("beta", "float", nonnegative),
     ),
     PointConfig: (
-        _Field("name", "str", _rule(bool, "must not be empty")),
-        _Field("position", "floats", _triple),
-        _Field("radius", "float", _positive),
+        Field("name", "str", rule(bool, "must not be empty")),
+        Field("position", "floats", _triple),
+        Field("radius", "float", positive),
     ),
     ReductionConfig: (
-        _Field("n_modes", "int", _between(0, 1000)),
-        _Field("band_hz", "floats", _band, optional=True),
-        _Field("labels", "strs"),
-        _Field("residual_modes", "bool"),
-        _Field("damping", DampingConfig),
-        _Field("sides", "str", _one_of(SIDES)),
-        _Field("seat_y", "float", _nonnegative),
-        _Field("seat_z", "float"),
-        _Field("hanger_dx", "float", _nonnegative),
-        _Field("hanger_y", "float", _nonnegative),
-        _Field("hanger_z", "float"),
-        _Field("radius", "float", _positive),
-        _Field("floor_spacing", "float", _positive),
-        _Field("points", ("list", PointConfig)),
-        _Field("node_shapes", "bool"),
-        _Field("file", "str", _rule(bool, "must not be empty"), optional=True),
+        Field("n_modes", "int", between(0, 1000)),
+        Field("band_hz", "floats", _band, optional=True),
+        Field("labels", "strs"),
+        Field("residual_modes", "bool"),
+        Field("damping", DampingConfig),
+        Field("sides", "str", one_of(SIDES)),
+        Field("seat_y", "float", nonnegative),
+        Field("seat_z", "float"),
+        Field("hanger_dx", "float", nonnegative),
+        Field("hanger_y", "float", nonnegative),
+        Field("hanger_z", "float"),
+        Field("radius", "float", positive),
+        Field("floor_spacing", "float", positive),
+        Field("points", ("list", PointConfig)),
+        Field("node_shapes", "bool"),
+        Field("file", "str", rule(bool, "must not be empty"), optional=True),
     ),
 }

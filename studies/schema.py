@@ -16,7 +16,8 @@ from typing import Any
 
 from .errors import ConfigError
 
-__all__ = ["ConfigError", "config_path"]
+__all__ = ["CONVERTERS", "Check", "ConfigError", "Field", "between", "config_path", "fail",
+           "join_key", "nonnegative", "one_of", "positive", "rule"]
 
 
 def config_path(config, name: str) -> Path:
@@ -39,59 +40,61 @@ class _Whole(str):
     """A check message that is complete and must not get ``, got <value>`` appended."""
 
 
-def _fail(path: str, problem: str, value: Any = MISSING) -> ConfigError:
+def fail(path: str, problem: str, value: Any = MISSING) -> ConfigError:
+    """The one-line error ``<path>: <problem>, got <value>`` (no value: no ``got``)."""
     got = "" if value is MISSING or isinstance(problem, _Whole) else f", got {_repr.repr(value)}"
     return ConfigError(f"{path}: {problem}{got}")
 
 
-def _join(path: str, key: object) -> str:
+def join_key(path: str, key: object) -> str:
+    """The key path of ``key`` below ``path``: ``carbody.beam`` from ``carbody`` and ``beam``."""
     return f"{path}.{key}" if path else str(key)
 
 
 def _to_float(raw: Any, path: str) -> float:
     if isinstance(raw, bool) or not isinstance(raw, str | numbers.Real):
-        raise _fail(path, "must be a number", raw)
+        raise fail(path, "must be a number", raw)
     try:
         value = float(raw)
     except ValueError:
-        raise _fail(path, "must be a number", raw) from None
+        raise fail(path, "must be a number", raw) from None
     except OverflowError:  # an int beyond the float range
         value = math.inf
     if not math.isfinite(value):
-        raise _fail(path, "must be a finite number", raw)
+        raise fail(path, "must be a finite number", raw)
     return value
 
 
 def _to_int(raw: Any, path: str) -> int:
     if isinstance(raw, bool):
-        raise _fail(path, "must be an integer", raw)
+        raise fail(path, "must be an integer", raw)
     if isinstance(raw, numbers.Integral):
         return int(raw)
     value = _to_float(raw, path)
     if not value.is_integer():
-        raise _fail(path, "must be an integer", raw)
+        raise fail(path, "must be an integer", raw)
     return int(value)
 
 
 def _to_str(raw: Any, path: str) -> str:
     if not isinstance(raw, str):
-        raise _fail(path, "must be a string", raw)
+        raise fail(path, "must be a string", raw)
     return raw
 
 
 def _to_triple(raw: Any, path: str) -> tuple[float, float, float]:
     if not isinstance(raw, list | tuple) or len(raw) != 3:
-        raise _fail(path, "must be a list of 3 numbers [Ixx, Iyy, Izz]", raw)
+        raise fail(path, "must be a list of 3 numbers [Ixx, Iyy, Izz]", raw)
     values = tuple(_to_float(v, f"{path}[{i}]") for i, v in enumerate(raw))
     negative = [i for i, v in enumerate(values) if v < 0]
     if negative:
-        raise _fail(f"{path}[{negative[0]}]", "must be >= 0", raw[negative[0]])
+        raise fail(f"{path}[{negative[0]}]", "must be >= 0", raw[negative[0]])
     return values
 
 
 def _to_floats(raw: Any, path: str) -> tuple[float, ...]:
     if not isinstance(raw, list | tuple) or not raw:
-        raise _fail(path, "must be a non-empty list of numbers", raw)
+        raise fail(path, "must be a non-empty list of numbers", raw)
     return tuple(_to_float(v, f"{path}[{i}]") for i, v in enumerate(raw))
 
 
@@ -99,17 +102,17 @@ def _to_strs(raw: Any, path: str) -> tuple[str, ...]:
     if raw is None:
         return ()
     if not isinstance(raw, list | tuple):
-        raise _fail(path, "must be a list of strings", raw)
+        raise fail(path, "must be a list of strings", raw)
     return tuple(_to_str(v, f"{path}[{i}]") for i, v in enumerate(raw))
 
 
 def _to_bool(raw: Any, path: str) -> bool:
     if not isinstance(raw, bool):
-        raise _fail(path, "must be true or false", raw)
+        raise fail(path, "must be true or false", raw)
     return raw
 
 
-_CONVERTERS: dict[str, Callable[[Any, str], Any]] = {
+CONVERTERS: dict[str, Callable[[Any, str], Any]] = {
     "float": _to_float, "int": _to_int, "str": _to_str, "triple": _to_triple,
     "floats": _to_floats, "bool": _to_bool, "strs": _to_strs,
 }
@@ -119,19 +122,22 @@ _CONVERTERS: dict[str, Callable[[Any, str], Any]] = {
 Check = Callable[[Any], str | None]
 
 
-def _rule(ok: Callable[[Any], bool], problem: str) -> Check:
+def rule(ok: Callable[[Any], bool], problem: str) -> Check:
+    """A range check: None where ``ok(value)``, else the words of ``problem``."""
     return lambda v: None if ok(v) else problem
 
 
-_positive = _rule(lambda v: v > 0, "must be > 0")
-_nonnegative = _rule(lambda v: v >= 0, "must be >= 0")
+positive = rule(lambda v: v > 0, "must be > 0")
+nonnegative = rule(lambda v: v >= 0, "must be >= 0")
 
 
-def _between(lo: int, hi: int) -> Check:
-    return _rule(lambda v: lo <= v <= hi, f"must be between {lo} and {hi}")
+def between(lo: int, hi: int) -> Check:
+    """The check ``lo <= value <= hi``."""
+    return rule(lambda v: lo <= v <= hi, f"must be between {lo} and {hi}")
 
 
-def _one_of(allowed: tuple[str, ...], planned: tuple[str, ...] = ()) -> Check:
+def one_of(allowed: tuple[str, ...], planned: tuple[str, ...] = ()) -> Check:
+    """The check ``value in allowed``; a ``planned`` value is named as not available yet."""
     listed = ", ".join(repr(a) for a in allowed)
 
     def check(v: str) -> str | None:
@@ -146,7 +152,7 @@ def _one_of(allowed: tuple[str, ...], planned: tuple[str, ...] = ()) -> Check:
 
 
 @dataclass(frozen=True)
-class _Field:
+class Field:
     """One YAML key: its kind (converter name, dataclass, or ``("list", dataclass)``) and check.
 
     The default is the dataclass field's default; a field without one is a required key.

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .schema import _between, _fail, _Field, _nonnegative, _one_of, _positive
+from .schema import Field, between, fail, nonnegative, one_of, positive
 
 __all__ = [
     "MeshConfig",
@@ -50,7 +50,7 @@ class ThicknessConfig:
     def from_number(cls, value, path):
         """All panels of one thickness (``thickness: 0.01``)."""
         if not value > 0:
-            raise _fail(path, "must be > 0", value)
+            raise fail(path, "must be > 0", value)
         return cls(value, value, value, value)
 
 
@@ -151,58 +151,58 @@ class MeshConfig:
 
 SHELL_SPECS = {
     FramesConfig: (
-        _Field("spacing", "float", _positive),
-        _Field("depth", "float", _positive),
-        _Field("width", "float", _positive),
-        _Field("thickness", "float", _positive),
-        _Field("first_x", "float", _nonnegative, optional=True),
+        Field("spacing", "float", positive),
+        Field("depth", "float", positive),
+        Field("width", "float", positive),
+        Field("thickness", "float", positive),
+        Field("first_x", "float", nonnegative, optional=True),
     ),
     MeshGroupConfig: (
-        _Field("name", "str"),
-        _Field("thickness", "float", _positive),
-        _Field("nonstructural_mass", "float", _nonnegative),
+        Field("name", "str"),
+        Field("thickness", "float", positive),
+        Field("nonstructural_mass", "float", nonnegative),
     ),
     MeshConfig: (
-        _Field("file", "str"),
-        _Field("merge_vertices", "bool"),
-        _Field("thickness", "float", _positive),
-        _Field("nonstructural_mass", "float", _nonnegative),
-        _Field("material", MaterialConfig),
-        _Field("groups", ("list", MeshGroupConfig)),
+        Field("file", "str"),
+        Field("merge_vertices", "bool"),
+        Field("thickness", "float", positive),
+        Field("nonstructural_mass", "float", nonnegative),
+        Field("material", MaterialConfig),
+        Field("groups", ("list", MeshGroupConfig)),
     ),
     MaterialConfig: (
-        _Field("E", "float", _positive),
-        _Field("nu", "float", lambda v: None if 0.0 <= v < 0.5 else "must be in [0, 0.5)"),
-        _Field("rho", "float", _positive),
+        Field("E", "float", positive),
+        Field("nu", "float", lambda v: None if 0.0 <= v < 0.5 else "must be in [0, 0.5)"),
+        Field("rho", "float", positive),
     ),
-    ThicknessConfig: tuple(_Field(g, "float", _positive) for g in PANEL_GROUPS),
+    ThicknessConfig: tuple(Field(g, "float", positive) for g in PANEL_GROUPS),
     OpeningsConfig: (
-        _Field("count", "int", _between(0, 1000)),
-        _Field("width", "float", _positive),
-        _Field("height", "float", _positive),
-        _Field("sill", "float", _nonnegative),
-        _Field("sides", "str", _one_of(SIDES)),
-        _Field("first_x", "float", _nonnegative, optional=True),
-        _Field("pitch", "float", _positive, optional=True),
+        Field("count", "int", between(0, 1000)),
+        Field("width", "float", positive),
+        Field("height", "float", positive),
+        Field("sill", "float", nonnegative),
+        Field("sides", "str", one_of(SIDES)),
+        Field("first_x", "float", nonnegative, optional=True),
+        Field("pitch", "float", positive, optional=True),
     ),
     DoubleSkinConfig: (
-        _Field("skin_thickness", "float", _positive),
-        _Field("core_depth", "float", _positive),
-        _Field("web_fraction", "float", _nonnegative),
+        Field("skin_thickness", "float", positive),
+        Field("core_depth", "float", positive),
+        Field("web_fraction", "float", nonnegative),
     ),
     ShellConfig: (
-        _Field("width", "float", _positive),
-        _Field("height", "float", _positive),
-        _Field("corner_radius", "float", _nonnegative),
-        _Field("thickness", ThicknessConfig),
-        _Field("material", MaterialConfig),
-        _Field("end_walls", "bool"),
-        _Field("element_size", "float", _positive),
-        _Field("double_skin", DoubleSkinConfig, optional=True),
-        _Field("nonstructural_mass", "float", _nonnegative),
-        _Field("total_mass", "float", _positive, optional=True),
-        _Field("windows", OpeningsConfig, optional=True),
-        _Field("doors", OpeningsConfig, optional=True),
-        _Field("frames", FramesConfig, optional=True),
+        Field("width", "float", positive),
+        Field("height", "float", positive),
+        Field("corner_radius", "float", nonnegative),
+        Field("thickness", ThicknessConfig),
+        Field("material", MaterialConfig),
+        Field("end_walls", "bool"),
+        Field("element_size", "float", positive),
+        Field("double_skin", DoubleSkinConfig, optional=True),
+        Field("nonstructural_mass", "float", nonnegative),
+        Field("total_mass", "float", positive, optional=True),
+        Field("windows", OpeningsConfig, optional=True),
+        Field("doors", OpeningsConfig, optional=True),
+        Field("frames", FramesConfig, optional=True),
     ),
 }

@@ -27,10 +27,10 @@ from pathlib import Path
 from . import __version__
 from .cache import body_digest, cached_reduced_body
 from .config import (
-    _SPECS,
+    SPECS,
     ConfigError,
-    _did_you_mean,
     config_to_dict,
+    did_you_mean,
     load_config,
     parse_config,
     source_label,
@@ -91,10 +91,10 @@ def resolve_path(config, path):
         if not dataclasses.is_dataclass(obj):
             raise ConfigError(f"sweep.path: {path!r}: {here} is {_short(obj)}, it has no key "
                               f"{token!r}")
-        specs = {s.name: s for s in _SPECS[type(obj)]}
+        specs = {s.name: s for s in SPECS[type(obj)]}
         if token not in specs:
             raise ConfigError(f"sweep.path: {path!r}: {here} has no key {token!r}; "
-                              f"{_did_you_mean(token, list(specs))}keys there: "
+                              f"{did_you_mean(token, list(specs))}keys there: "
                               f"{', '.join(specs)}")
         obj, kind = getattr(obj, token), specs[token].kind
         trail = f"{trail}.{token}" if trail else token
@@ -102,7 +102,7 @@ def resolve_path(config, path):
         inside = ""
         if dataclasses.is_dataclass(obj):
             inside = "; numbers in it: " + ", ".join(
-                s.name for s in _SPECS[type(obj)] if s.kind in ("float", "int"))
+                s.name for s in SPECS[type(obj)] if s.kind in ("float", "int"))
         raise ConfigError(f"sweep.path: {path!r} is not a number, it holds {_short(obj)}{inside}")
     if trail.startswith("sweep."):
         raise ConfigError(f"sweep.path: {path!r} is a key of the sweep itself; sweep a key of "
@@ -168,7 +168,7 @@ def _check_devices(config, devices):
     for i, name in enumerate(devices):
         if name not in VARIANTS:
             raise ConfigError(f"sweep.devices[{i}]: unknown variant {name!r}; "
-                              f"{_did_you_mean(name, list(VARIANTS))}"
+                              f"{did_you_mean(name, list(VARIANTS))}"
                               f"allowed: {', '.join(VARIANTS)}")
         if name in NEEDS_DEVICE and not config.vehicle.devices:
             raise ConfigError(f"sweep.devices[{i}]: {name} varies the underframe device, but "

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .schema import _between, _Field, _one_of, _rule
+from .schema import Field, between, one_of, rule
 
 __all__ = ["SweepConfig", "SWEEP_SPECS", "EXECUTORS"]
 
@@ -32,12 +32,12 @@ class SweepConfig:
 
 SWEEP_SPECS = {
     SweepConfig: (
-        _Field("path", "str", _rule(bool, "must not be empty"), optional=True),
-        _Field("values", "floats", optional=True),
-        _Field("devices", "strs", _rule(bool, "must name at least one variant")),
-        _Field("executor", "str", _one_of(EXECUTORS)),
-        _Field("scheduler", "str", _rule(bool, "must not be empty"), optional=True),
-        _Field("workers", "int", _between(1, 512)),
-        _Field("cache_dir", "str", _rule(bool, "must not be empty")),
+        Field("path", "str", rule(bool, "must not be empty"), optional=True),
+        Field("values", "floats", optional=True),
+        Field("devices", "strs", rule(bool, "must name at least one variant")),
+        Field("executor", "str", one_of(EXECUTORS)),
+        Field("scheduler", "str", rule(bool, "must not be empty"), optional=True),
+        Field("workers", "int", between(1, 512)),
+        Field("cache_dir", "str", rule(bool, "must not be empty")),
     ),
 }

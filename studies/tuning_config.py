@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .schema import _between, _Field, _one_of, _rule
+from .schema import Field, between, one_of, rule
 
 __all__ = ["OBJECTIVES", "OVER_SPEEDS", "PASSIVE_PARAMETERS", "TUNABLE", "TuningBounds",
            "TuningConfig", "TUNING_SPECS"]
@@ -35,7 +35,7 @@ def _pair(v) -> bool:
     return len(v) == 2 and 0.0 < v[0] < v[1]
 
 
-_PAIR = _rule(_pair, "must be [low, high] with 0 < low < high")
+_PAIR = rule(_pair, "must be [low, high] with 0 < low < high")
 
 
 @dataclass(frozen=True)
@@ -64,22 +64,22 @@ class TuningConfig:
 
 
 TUNING_SPECS = {
-    TuningBounds: tuple(_Field(name, "floats", _PAIR)
+    TuningBounds: tuple(Field(name, "floats", _PAIR)
                         for name in ("stiffness", "damping", "inertance", "weights")),
     TuningConfig: (
-        _Field("devices", "strs", _rule(lambda v: bool(v) and set(v) <= set(TUNABLE),
+        Field("devices", "strs", rule(lambda v: bool(v) and set(v) <= set(TUNABLE),
                                         f"must name at least one of {', '.join(TUNABLE)}")),
-        _Field("parameters", "strs",
-               _rule(lambda v: bool(v) and set(v) <= set(PASSIVE_PARAMETERS),
+        Field("parameters", "strs",
+               rule(lambda v: bool(v) and set(v) <= set(PASSIVE_PARAMETERS),
                      f"must name some of {', '.join(PASSIVE_PARAMETERS)}"), optional=True),
-        _Field("objective", "str", _one_of(OBJECTIVES)),
-        _Field("over_speeds", "str", _one_of(OVER_SPEEDS)),
-        _Field("speeds_kmh", "floats", _rule(lambda v: all(s > 0 for s in v),
+        Field("objective", "str", one_of(OBJECTIVES)),
+        Field("over_speeds", "str", one_of(OVER_SPEEDS)),
+        Field("speeds_kmh", "floats", rule(lambda v: all(s > 0 for s in v),
                                              "must be speeds > 0 (km/h)"), optional=True),
-        _Field("seed", "int", _between(0, 2**31 - 1)),
-        _Field("lqr_starts", "int", _rule(lambda v: v == 0 or (1 <= v <= 1024 and v & (v - 1) == 0),
+        Field("seed", "int", between(0, 2**31 - 1)),
+        Field("lqr_starts", "int", rule(lambda v: v == 0 or (1 <= v <= 1024 and v & (v - 1) == 0),
                                           "must be 0 or a power of 2 up to 1024")),
-        _Field("lqr_evaluations", "int", _between(1, 10_000)),
-        _Field("bounds", TuningBounds),
+        Field("lqr_evaluations", "int", between(1, 10_000)),
+        Field("bounds", TuningBounds),
     ),
 }

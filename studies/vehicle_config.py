@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from coupling.track import SPECTRUM_NAMES
 
-from .schema import _between, _Field, _nonnegative, _one_of, _positive, _rule
+from .schema import Field, between, nonnegative, one_of, positive, rule
 
 __all__ = [
     "VehicleCarbodyConfig",
@@ -129,51 +129,51 @@ def _range(value):
     return None
 
 
-_all_positive = _rule(lambda v: all(x > 0 for x in v), "must all be > 0")
+all_positive = rule(lambda v: all(x > 0 for x in v), "must all be > 0")
 
 VEHICLE_SPECS = {
     VehicleCarbodyConfig: (
-        _Field("mass", "float", _positive, optional=True),
-        _Field("pitch_inertia", "float", _positive, optional=True),
-        _Field("modes", "str", _one_of(MODE_SOURCES)),
-        _Field("n_modes", "int", _between(0, 200)),
-        _Field("frequencies_hz", "floats", _all_positive, optional=True),
-        _Field("damping_ratio", "float", _nonnegative),
+        Field("mass", "float", positive, optional=True),
+        Field("pitch_inertia", "float", positive, optional=True),
+        Field("modes", "str", one_of(MODE_SOURCES)),
+        Field("n_modes", "int", between(0, 200)),
+        Field("frequencies_hz", "floats", all_positive, optional=True),
+        Field("damping_ratio", "float", nonnegative),
     ),
     BogiesConfig: (
-        _Field("x", "floats", optional=True),
-        _Field("semi_spacing", "float", _positive),
-        _Field("mass", "float", _positive),
-        _Field("pitch_inertia", "float", _positive),
-        _Field("half_wheelbase", "float", _positive),
-        _Field("primary_stiffness", "float", _positive),
-        _Field("primary_damping", "float", _nonnegative),
-        _Field("secondary_stiffness", "float", _positive),
-        _Field("secondary_damping", "float", _nonnegative),
+        Field("x", "floats", optional=True),
+        Field("semi_spacing", "float", positive),
+        Field("mass", "float", positive),
+        Field("pitch_inertia", "float", positive),
+        Field("half_wheelbase", "float", positive),
+        Field("primary_stiffness", "float", positive),
+        Field("primary_damping", "float", nonnegative),
+        Field("secondary_stiffness", "float", positive),
+        Field("secondary_damping", "float", nonnegative),
     ),
     DeviceConfig: (
-        _Field("x", "float"),
-        _Field("mass", "float", _positive),
-        _Field("stiffness", "float", _positive),
-        _Field("damping", "float", _nonnegative),
-        _Field("inertance", "float", _nonnegative),
-        _Field("name", "str"),
-        _Field("damping_range", "floats", _range),
-        _Field("inertance_range", "floats", _range),
+        Field("x", "float"),
+        Field("mass", "float", positive),
+        Field("stiffness", "float", positive),
+        Field("damping", "float", nonnegative),
+        Field("inertance", "float", nonnegative),
+        Field("name", "str"),
+        Field("damping_range", "floats", _range),
+        Field("inertance_range", "floats", _range),
     ),
     VehicleConfig: (
-        _Field("carbody", VehicleCarbodyConfig),
-        _Field("bogies", BogiesConfig),
-        _Field("devices", ("list", DeviceConfig)),
+        Field("carbody", VehicleCarbodyConfig),
+        Field("bogies", BogiesConfig),
+        Field("devices", ("list", DeviceConfig)),
     ),
     TrackConfig: (
-        _Field("spectrum", "str", _one_of(SPECTRUM_NAMES)),
-        _Field("speeds_kmh", "floats", _all_positive),
+        Field("spectrum", "str", one_of(SPECTRUM_NAMES)),
+        Field("speeds_kmh", "floats", all_positive),
     ),
     ResponseConfig: (
-        _Field("band_hz", "floats", _band),
-        _Field("lines", "int", _between(10, 1_000_000)),
-        _Field("convention", "str", _one_of(CONVENTIONS)),
-        _Field("track_seed", "int", _between(0, 2**31 - 1)),
+        Field("band_hz", "floats", _band),
+        Field("lines", "int", between(10, 1_000_000)),
+        Field("convention", "str", one_of(CONVENTIONS)),
+        Field("track_seed", "int", between(0, 2**31 - 1)),
     ),
 }

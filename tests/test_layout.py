@@ -3,7 +3,8 @@
 Read from the source with ``ast`` (every ``import``, also those inside functions): a module
 imports only from its own layer or those below, fem <- reduction <- coupling <- studies; no
 chain of imports returns to where it started; meshcat is imported only by the viewer modules
-of studies, and YAML only in studies and the reduced body's exchange file (reduction/export.py).
+of studies, and YAML only in studies and the reduced body's exchange file (reduction/export.py);
+no module imports another's private (``_``-prefixed) names: what is shared is public.
 """
 
 import ast
@@ -106,3 +107,13 @@ def test_a_library_has_one_home(library, allowed):
              if any(m == library or m.startswith(library + ".") for m in found)]
     assert users, f"no module imports {library}: the test would check nothing"
     assert [name for name in users if not allowed(name)] == []
+
+
+def test_no_private_name_is_imported_from_another_module():
+    private = []
+    for name, path in MODULES.items():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom):
+                private += [f"{name}: {node.module}.{alias.name}" for alias in node.names
+                            if alias.name.startswith("_") and not alias.name.startswith("__")]
+    assert private == []
