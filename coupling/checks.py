@@ -1,12 +1,13 @@
-"""Errors and input checks shared by the control modules (the bottom of their imports).
+"""Errors and input checks shared by coupling's modules (the bottom of their imports).
 
 :class:`ControlError` is raised by every control design that is impossible or numerically
-meaningless; :func:`check_shape` and :func:`check_plant` validate the arrays they are given.
+meaningless; :func:`check_shape` and :func:`check_plant` validate the arrays they are given;
+:func:`positive_value` a length, speed or spacing (ValueError).
 """
 
 import numpy as np
 
-__all__ = ["ControlError", "check_plant", "check_shape"]
+__all__ = ["ControlError", "check_plant", "check_shape", "positive_value"]
 
 
 class ControlError(ValueError):
@@ -33,3 +34,11 @@ def check_plant(A, B):
     A = check_shape(A, (None, None), "A")
     n = A.shape[0]
     return check_shape(A, (n, n), "A"), check_shape(B, (n, None), "B")
+
+
+def positive_value(name, value):
+    """``value`` as a float; ValueError naming it unless it is finite and > 0."""
+    value = float(value)
+    if not (np.isfinite(value) and value > 0.0):
+        raise ValueError(f"{name} must be positive and finite, got {value!r}")
+    return value

@@ -7,7 +7,8 @@ inerter can give (:func:`coupling.simulate.simulate_semi_active`), and reports R
 Sperling indices (from the FFT periodogram of each series), force RMS values and the power
 injection share of the linear demand.
 
-Statistical error. For a stationary Gaussian zero-mean process with one-sided PSD S (rad/s)
+Statistical error (the functions are in :mod:`coupling.sample_statistics`, re-exported here).
+For a stationary Gaussian zero-mean process with one-sided PSD S (rad/s)
 the sample mean square over a duration T much longer than its correlation time has
 
 .. math:: \operatorname{var}(\hat\sigma^2) = \frac{2}{T}\int_{-\infty}^{\infty} R(\tau)^2\,d\tau
@@ -37,11 +38,18 @@ import numpy as np
 from .checks import ControlError
 from .comfort import sperling_index_from_psd
 from .pseudo_excitation import pseudo_excitation_psd
+from .sample_statistics import (
+    batch_means_error,
+    periodogram,
+    ratio_batch_error,
+    required_duration,
+    rms_relative_error,
+)
 from .semi_active import check_ranges, power_injection_share
 from .simulate import simulate, simulate_semi_active, wheelset_inputs
-from .spectral import check_spectrum, line_widths
+from .spectral import line_widths
 from .state_space import with_state_feedback
-from .track import track_realisation
+from .track_realisation import track_realisation
 
 __all__ = [
     "RealisedRide",
@@ -49,117 +57,14 @@ __all__ = [
     "periodogram",
     "ratio_batch_error",
     "realised_ride",
+    "realised_ride_to_error",
     "required_duration",
     "rms_relative_error",
 ]
 
 SETTLE_DECAY = np.log(1e3)  # transients from rest decayed to 1e-3 before the RMS window
-
-
-def rms_relative_error(omega, psd, duration):
-    r"""Relative standard error of the sample RMS of a Gaussian process over ``duration``.
-
-    .. math:: \varepsilon = \frac{\sqrt{2\pi \int_0^\infty S^2\,d\omega / T}}
-              {2 \int_0^\infty S\,d\omega}
-
-    (module docstring), both integrals by the line widths of :func:`coupling.spectral.line_widths`.
-
-    Parameters
-    ----------
-    omega : (n,) array_like, rad/s
-    psd : (n,) or (n, m) array_like, (unit)^2/(rad/s), one-sided
-    duration : float, s
-
-    Returns
-    -------
-    float or (m,) float ndarray, dimensionless
-    """
-    omega, psd = check_spectrum(omega, psd)
-    if not duration > 0.0:
-        raise ValueError(f"duration must be > 0 s, got {duration!r}")
-    w = line_widths(omega) if psd.ndim == 1 else line_widths(omega)[:, None]
-    return np.sqrt(2.0 * np.pi * np.sum(w * psd**2, axis=0) / duration) / (
-        2.0 * np.sum(w * psd, axis=0))
-
-
-def required_duration(omega, psd, target_error=0.02):
-    """Duration (s) at which :func:`rms_relative_error` equals ``target_error``; largest of m."""
-    if not 0.0 < target_error < 1.0:
-        raise ValueError(f"target_error must be in (0, 1), got {target_error!r}")
-    return float(np.max(rms_relative_error(omega, psd, 1.0) ** 2 / target_error**2))
-
-
-def batch_means_error(y, batches=10):
-    """Relative standard error of the RMS of each column of ``y`` by batch means.
-
-    The series is cut into ``batches`` contiguous batches, each much longer than the
-    correlation time; their mean squares ``m_j`` give the standard error
-    ``std(m_j) / sqrt(batches)`` of the mean square, halved for the RMS.
-
-    Parameters
-    ----------
-    y : (n_t,) or (n_t, m) float
-    batches : int, >= 2
-
-    Returns
-    -------
-    float or (m,) float ndarray, dimensionless
-    """
-    y = np.asarray(y, dtype=float)
-    if isinstance(batches, bool) or int(batches) != batches or not 2 <= batches <= len(y):
-        raise ValueError(f"batches must be an integer from 2 to len(y) = {len(y)}, got "
-                         f"{batches!r}")
-    n = len(y) // int(batches) * int(batches)
-    m = np.mean(y[:n].reshape(int(batches), -1, *y.shape[1:]) ** 2, axis=1)
-    return np.std(m, axis=0, ddof=1) / np.sqrt(batches) / (2.0 * np.mean(m, axis=0))
-
-
-def ratio_batch_error(y, y_reference, batches=10):
-    """Relative standard error of ``rms(y) / rms(y_reference)`` by batch means.
-
-    Both series are cut into the same ``batches``; the ratios ``r_j`` of their batch mean
-    squares give the standard error ``std(r_j) / sqrt(batches)`` of the mean-square ratio,
-    halved for the RMS ratio. Arguments as :func:`batch_means_error`, same shapes.
-    """
-    y, y_reference = np.asarray(y, dtype=float), np.asarray(y_reference, dtype=float)
-    if y.shape != y_reference.shape:
-        raise ValueError(f"y_reference: expected shape {y.shape} (as y), got "
-                         f"{y_reference.shape}")
-    batch_means_error(y, batches)  # checks batches
-    n = len(y) // int(batches) * int(batches)
-
-    def batch_ms(z):
-        return np.mean(z[:n].reshape(int(batches), -1, *z.shape[1:]) ** 2, axis=1)
-
-    r = batch_ms(y) / batch_ms(y_reference)
-    return np.std(r, axis=0, ddof=1) / np.sqrt(batches) / (2.0 * np.mean(r, axis=0))
-
-
-def periodogram(y, dt):
-    r"""One-sided FFT periodogram of a sampled series.
-
-    :math:`S_k = |Y_k|^2 dt / (\pi N)` at :math:`\omega_k = 2\pi k / (N dt)`,
-    k = 1 .. ceil(N/2) - 1.
-
-    Its line-width sum is the mean square of ``y`` without the mean and the Nyquist line
-    (Parseval); no window, no averaging: a weighted sum over it (RMS, Sperling's ``"rms"`` form)
-    is as accurate as the series.
-
-    Parameters
-    ----------
-    y : (n_t,) or (n_t, m) float
-    dt : float, s
-
-    Returns
-    -------
-    omega : (n_k,) float ndarray, rad/s
-    psd : (n_k,) or (n_k, m) float ndarray, (unit)^2/(rad/s)
-    """
-    y = np.asarray(y, dtype=float)
-    N = len(y)
-    k = np.arange(1, (N + 1) // 2)
-    Y = np.fft.rfft(y, axis=0)[k]
-    return k * 2.0 * np.pi / (N * dt), np.abs(Y) ** 2 * dt / (np.pi * N)
+RATIO_ERROR = 0.02  # relative standard error of the realisable RMS (ratio estimate)
+SCOUT_ERROR = 0.05  # of the linear time-domain RMS, which sets the first track length
 
 
 @dataclass(frozen=True)
@@ -357,3 +262,47 @@ def _with_rows(system, V):
         D_control=np.vstack([system.D_control, np.zeros((n_v, system.D_control.shape[1]))]),
         outputs=system.outputs + tuple(f"relative velocity {i + 1}" for i in range(n_v)),
     )
+
+
+def realised_ride_to_error(system, gain, velocity_rows, spectrum, speed, wheelset_x,
+                           rated=(0,), ratio_error=RATIO_ERROR, doublings=3, **options):
+    """:func:`realised_ride` on a track long enough for the realised-to-linear ratio.
+
+    The realisable RMS of a semi-active loop is best estimated as the PEM RMS of the linear
+    loop times ``realised_rms / linear_rms`` on one track (a ratio estimator: the linear loop
+    is a control variate whose exact value PEM gives). The first track gives the linear
+    time-domain RMS a 5 % standard error (``target_error``); the ratio's own error (batch
+    means, ``ratio_batch_error``) of the rated outputs must then be at most ``ratio_error``,
+    else the track is doubled, up to ``doublings`` times.
+
+    Parameters
+    ----------
+    system, gain, velocity_rows, spectrum, speed, wheelset_x, rated
+        As :func:`realised_ride`.
+    ratio_error : float
+    doublings : int
+    **options
+        Passed to :func:`realised_ride` (``seed``, ``damping_range``, ``inertance_range``,
+        ``band_hz``, ...; not ``length``).
+
+    Returns
+    -------
+    RealisedRide
+
+    Raises
+    ------
+    ControlError
+        If the ratio's error is still above ``ratio_error`` on the longest track.
+    """
+    rated = list(rated)
+    options.setdefault("target_error", SCOUT_ERROR)
+    length = None
+    for _ in range(doublings + 1):
+        real = realised_ride(system, gain, velocity_rows, spectrum, speed, wheelset_x,
+                             length=length, rated=rated, **options)
+        if np.max(real.ratio_batch_error[rated]) <= ratio_error:
+            return real
+        length = 2.0 * real.length
+    raise ControlError(f"the realised-to-linear RMS ratio still carries "
+                       f"{100 * np.max(real.ratio_batch_error[rated]):.1f} % standard error on "
+                       f"a {real.length / 1e3:.0f} km track (target {100 * ratio_error:g} %)")

@@ -1,4 +1,4 @@
-r"""Vertical track irregularity spectra, random profiles and shaping filters.
+r"""Vertical track irregularity spectra and their shaping filters.
 
 Convention (the package's only one; docs/track.md): wavenumber ``Omega`` in rad/m, angular
 frequency ``omega = v Omega`` in rad/s; every PSD is **one-sided**,
@@ -21,10 +21,9 @@ The rational spectra are :math:`S = C / ((\Omega^2 + a^2)(\Omega^2 + b^2))`:
 - ``"table"``: user values, log-log interpolation; no rational form.
 
 Validation (tests/test_track.py): hand-evaluated values to 4 eps; band variances in space and
-time equal (quadrature vs closed form, 1e-11); realisation variance equal to the discrete PSD
-sum to 1e-12 (Parseval), converging to the band integral with order 3; Gaussian periodograms
-within 5 standard errors of the PSD; shaping filter :math:`|H|^2/\pi` equal to the temporal PSD
-to 1e-12 and its Lyapunov variance to the closed form.
+time equal (quadrature vs closed form, 1e-11); shaping filter :math:`|H|^2/\pi` equal to the
+temporal PSD to 1e-12 and its Lyapunov variance to the closed form.
+Random profiles of these spectra: :mod:`coupling.track_realisation` (re-exported here).
 """
 
 import difflib
@@ -32,7 +31,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import positive_value
+from .track_realisation import REALISATION_METHODS, realisation_wavenumbers, track_realisation
+
 __all__ = [
+    "REALISATION_METHODS",
     "SPECTRUM_NAMES",
     "TrackSpectrum",
     "fra_spectrum",
@@ -53,14 +56,6 @@ FRA_K = 0.25
 FRA_A_V_CM2 = (1.2107, 1.0181, 0.6816, 0.5376, 0.2095, 0.0339)  # cm^2 rad/m, classes 1..6
 SPECTRUM_NAMES = ("german_low", "german_high") + tuple(f"fra_{i}" for i in range(1, 7))
 KINDS = ("german_low", "german_high", "fra", "table")
-REALISATION_METHODS = ("random_phase", "gaussian")
-
-
-def _positive(name, value):
-    value = float(value)
-    if not (np.isfinite(value) and value > 0.0):
-        raise ValueError(f"{name} must be positive and finite, got {value!r}")
-    return value
 
 
 def _nonnegative_array(name, values):
@@ -114,7 +109,7 @@ class TrackSpectrum:
                 raise ValueError(f"extrapolate must be 'error' or 'zero', got {self.extrapolate!r}")
             return
         for name in ("A_v", "Omega_c", "k"):
-            _positive(name, getattr(self, name))
+            positive_value(name, getattr(self, name))
         allowed = "0 <= Omega_r" if self.kind == "fra" else "0 < Omega_r"
         if not (0.0 <= self.Omega_r < self.Omega_c) or (self.kind != "fra" and self.Omega_r == 0):
             raise ValueError(
@@ -159,7 +154,7 @@ class TrackSpectrum:
         -------
         S : (n,) float ndarray, m^2/(rad/s)
         """
-        speed = _positive("speed", speed)
+        speed = positive_value("speed", speed)
         return self.psd(_nonnegative_array("omega", omega) / speed) / speed
 
     def band_variance(self, lo, hi):
@@ -302,83 +297,6 @@ def track_spectrum(name, **kw):
     return fra_spectrum(int(name.removeprefix("fra_")), **kw)
 
 
-def realisation_wavenumbers(length, dx):
-    r"""Wavenumbers represented by :func:`track_realisation`, rad/m.
-
-    :math:`\Omega_k = k\,\Delta\Omega`, :math:`\Delta\Omega = 2\pi/(N\,dx)`,
-    :math:`k = 1 .. \lceil N/2 \rceil - 1`, with :math:`N = \lfloor length/dx \rfloor`
-    samples: from :math:`2\pi/length` to just below the Nyquist wavenumber :math:`\pi/dx`
-    (the Nyquist term itself is left out; its sampled variance would depend on its phase).
-
-    Returns
-    -------
-    Omega : (n_k,) float ndarray, rad/m
-    dOmega : float, rad/m
-    """
-    _, Omega, dOmega = _grid(length, dx)
-    return Omega, dOmega
-
-
-def _grid(length, dx):
-    length, dx = _positive("length", length), _positive("dx", dx)
-    n = int(np.floor(length / dx * (1 + 1e-12)))  # 1e-12: 100 / 0.1 is 999.99... in floats
-    if n < 4:
-        raise ValueError(f"length / dx must give at least 4 samples, got {length} / {dx}")
-    dOmega = 2.0 * np.pi / (n * dx)
-    return n, dOmega * np.arange(1, (n + 1) // 2), dOmega
-
-
-def track_realisation(spectrum, length, dx, seed, method="random_phase", band=None):
-    r"""Seeded random vertical profile with the given one-sided PSD (spectral synthesis).
-
-    .. math:: z(x) = \sum_k a_k \cos(\Omega_k x + \varphi_k)
-
-    on the grid of :func:`realisation_wavenumbers`, summed by one inverse real FFT, so the
-    profile is periodic with period :math:`N\,dx`. ``"random_phase"`` (Shinozuka & Deodatis
-    1991): :math:`a_k = \sqrt{2 S(\Omega_k)\Delta\Omega}`, :math:`\varphi_k` uniform, so the
-    sample variance is exactly :math:`\sum_k S(\Omega_k)\Delta\Omega` for every seed.
-    ``"gaussian"``: complex Gaussian coefficients with :math:`E[a_k^2] = 2 S \Delta\Omega`, an
-    exactly Gaussian periodic process whose periodogram scatters as :math:`\chi^2_2/2`.
-
-    Parameters
-    ----------
-    spectrum : TrackSpectrum
-    length : float, m
-    dx : float, m
-        Sample spacing; resolves wavenumbers up to :math:`\pi/dx`.
-    seed : int or numpy.random.Generator
-    method : {"random_phase", "gaussian"}
-    band : (2,) float, rad/m, optional
-        Keep only the wavenumbers in ``[low, high]`` (e.g. those a response band in Hz sees at a
-        speed: ``2 pi f / v``); the random draws do not depend on it.
-
-    Returns
-    -------
-    x : (N,) float ndarray, m
-        ``dx * arange(N)``.
-    profile : (N,) float ndarray, m
-        Zero mean (no component at :math:`\Omega = 0`).
-    """
-    if method not in REALISATION_METHODS:
-        raise ValueError(f"unknown method {method!r}; allowed: {REALISATION_METHODS}")
-    n, Omega, dOmega = _grid(length, dx)
-    rng = np.random.default_rng(seed)
-    power = spectrum.psd(Omega) * dOmega  # variance of each component, m^2
-    if band is not None:
-        low, high = (float(b) for b in band)
-        if not 0.0 <= low < high:
-            raise ValueError(f"band must be [low, high] with 0 <= low < high rad/m, got {band!r}")
-        power = np.where((Omega >= low) & (Omega <= high), power, 0.0)
-    if method == "random_phase":
-        coefficient = np.sqrt(2.0 * power) * np.exp(2j * np.pi * rng.random(Omega.size))
-    else:
-        g = rng.standard_normal((2, Omega.size))
-        coefficient = np.sqrt(power) * (g[0] + 1j * g[1])
-    X = np.zeros(n // 2 + 1, dtype=complex)
-    X[1 : Omega.size + 1] = 0.5 * n * coefficient  # irfft sums Re(X_k e^{i..}) * 2 / n
-    return dx * np.arange(n), np.fft.irfft(X, n)
-
-
 def shaping_filter(spectrum, speed=None):
     r"""Stable minimum-phase filter turning unit white noise into the track profile.
 
@@ -418,7 +336,7 @@ def shaping_filter(spectrum, speed=None):
             "variance and no stable shaping filter; use fra_spectrum(n, Omega_r=...) "
             "(e.g. Omega_r=0.0206 rad/m, the form of Khadanga and Lee)"
         )
-    v = 1.0 if speed is None else _positive("speed", speed)
+    v = 1.0 if speed is None else positive_value("speed", speed)
     A = np.array([[-v * a, 0.0], [1.0, -v * b]])
     B = np.array([[np.sqrt(np.pi * C0 * v**3)], [0.0]])
     return A, B, np.array([[0.0, 1.0]]), np.zeros((1, 1))

@@ -30,7 +30,7 @@ from coupling.control import ControlError, lqg, output_weights
 from coupling.device_lqr import lqr_device_gain
 from coupling.parameters import Device
 from coupling.pseudo_excitation import output_covariance, transmissibility
-from coupling.realisation import realised_ride
+from coupling.realisation import realised_ride_to_error
 from coupling.semi_active import gaussian_power_statistics
 from coupling.spectral import frequency_grid
 from coupling.state_space import (
@@ -329,35 +329,6 @@ def _power(system, omega, psd, delays, velocity_rows, force_rows):
     return out
 
 
-REALISATION_ERROR = 0.02  # relative standard error of the realisable RMS (ratio estimate)
-SCOUT_ERROR = 0.05  # of the linear time-domain RMS, which sets the first track length
-
-
-def _realise(open_loop, gain, spectrum, speed, wheelset_x, seed, damping_range,
-             inertance_range, n_points, band_hz):
-    """The realised loop on a track long enough for the ratio estimate's error target.
-
-    The track holds the wavelengths of the response band at this speed, as the PEM values.
-    The first track gives the linear time-domain RMS a 5 % standard error; the reported
-    realisable value is the PEM value times the realised-to-linear ratio on that track, whose
-    own error (batch means of the ratio) must be below 2 %, else the track is doubled (up to
-    three times).
-    """
-    length = None
-    for _ in range(4):
-        real = realised_ride(open_loop, gain, open_loop.C[[n_points]], spectrum, speed,
-                             wheelset_x, length=length, seed=seed, damping_range=damping_range,
-                             inertance_range=inertance_range, rated=range(n_points),
-                             target_error=SCOUT_ERROR, band_hz=band_hz)
-        if np.max(real.ratio_batch_error[:n_points]) <= REALISATION_ERROR:
-            return real
-        length = 2.0 * real.length
-    raise ControlError(f"the realised-to-linear RMS ratio still carries "
-                       f"{100 * np.max(real.ratio_batch_error[:n_points]):.1f} % standard error on "
-                       f"a {real.length / 1e3:.0f} km track (target "
-                       f"{100 * REALISATION_ERROR:g} %)")
-
-
 def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False,
                 transmissibility_kmh=None, design=None, realise=False):
     """Comfort of one variant: RMS, Sperling and EN 12299 comfort per speed and point.
@@ -462,8 +433,11 @@ def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False,
             result["realisable_sperling"].append(sperling)
             result["realisation"].append(None)
             continue
-        real = _realise(open_loop, gains[k][0], spectrum, kmh / 3.6, x, r.track_seed,
-                        damping_range, inertance_range, n_p, r.band_hz)
+        real = realised_ride_to_error(open_loop, gains[k][0], open_loop.C[[n_p]], spectrum,
+                                      kmh / 3.6, x, seed=r.track_seed,
+                                      damping_range=damping_range,
+                                      inertance_range=inertance_range, rated=range(n_p),
+                                      band_hz=r.band_hz)
         ratio = real.realised_rms[:n_p] / real.linear_rms[:n_p]
         sperling_ratio = real.realised_sperling[:n_p] / real.linear_sperling[:n_p]
         result["realisable_rms_mps2"].append((np.asarray(rms) * ratio).tolist())
