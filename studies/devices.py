@@ -26,8 +26,9 @@ import dataclasses
 
 import numpy as np
 
-from coupling.control import ControlError, lqg, output_weights
+from coupling.control import ControlError
 from coupling.device_lqr import lqr_device_gain
+from coupling.lqg_suspension import LqgSuspension
 from coupling.parameters import Device
 from coupling.pseudo_excitation import output_covariance, transmissibility
 from coupling.realisation import realised_ride_to_error
@@ -35,15 +36,11 @@ from coupling.semi_active import gaussian_power_statistics
 from coupling.spectral import frequency_grid
 from coupling.state_space import (
     acceleration,
-    controller_gain,
     device_stroke_rate,
-    secondary_deflection_rate,
     vehicle_state_space,
-    with_controller_states,
     with_state_feedback,
 )
 from coupling.track import track_spectrum
-from coupling.track_model import augment_with_track, track_model
 from coupling.vehicle import vehicle_matrices
 
 from .config import ConfigError
@@ -57,7 +54,7 @@ from .papers import (
 from .ride import ride_study
 from .vehicle_model import build_vehicle, configured_devices
 
-__all__ = ["DEVICES", "KINDS", "LqgLoop", "device_ride", "device_systems", "output_points",
+__all__ = ["DEVICES", "KINDS", "lqg_suspension", "device_ride", "device_systems", "output_points",
            "paper_weights", "semi_active_loops", "semi_active_ranges", "variant_device"]
 
 DEVICES = ("PT", "PIB", "SAT", "SAIB", "LQG")
@@ -217,7 +214,7 @@ def device_systems(config, name, reduced=None, speeds_kmh=None, design=None):
         system = vehicle_state_space(matrices, outputs)
         return vehicle, [(system, None)] * len(speeds)
     # LQG: Khadanga and Lee's active secondary suspension
-    loop = LqgLoop(config, vehicle)
+    loop = lqg_suspension(config, vehicle)
     systems = []
     for kmh in speeds:
         try:
@@ -235,60 +232,20 @@ def _lqg_weights(kmh, design):
     return np.asarray(tuned[min(tuned, key=lambda key: abs(float(key) - kmh))], float)
 
 
-class LqgLoop:
-    """Khadanga and Lee's LQG active secondary suspension on a vehicle, speed by speed.
+def lqg_suspension(config, vehicle):
+    """Khadanga and Lee's LQG active secondary suspension on a vehicle of the configuration.
 
-    The plant's actuators are the secondary suspensions (one per bogie); the regulator weighs
-    the performance outputs of studies.papers.lqg_outputs (mid-body and pitch accelerations,
-    both secondary deflections) with weights ``q0`` and the force weight 1e-9 1/N^2, the
-    Kalman filter reads the measured outputs with the sensor noise :data:`LQG_SENSOR_NOISE`,
-    both designed on the configured track's shaping filter at the speed (an FRA spectrum with
-    Khadanga and Lee's Omega_r = 0.0206 rad/m).
+    coupling.lqg_suspension.LqgSuspension with the performance and measured outputs of
+    studies.khadanga.lqg_outputs, the rated points of :func:`output_points`, the force weight
+    1e-9 1/N^2, the sensor noise :data:`LQG_SENSOR_NOISE`, designed on the configured track's
+    shaping filter (an FRA spectrum with Khadanga and Lee's Omega_r = 0.0206 rad/m).
     """
-
-    def __init__(self, config, vehicle):
-        matrices = vehicle_matrices(vehicle)
-        self.vehicle = vehicle
-        self.performance, measured = lqg_outputs(vehicle)
-        rated = [acceleration(x) for _, x in output_points(config, vehicle)]
-        rates = [secondary_deflection_rate(j) for j in range(len(vehicle.bogies))]
-        self.n_rated = len(rated)
-        self.plant = vehicle_state_space(matrices, self.performance + measured + rated + rates,
-                                         matrices.actuator_matrix("secondary"))
-        spectrum = track_spectrum(config.track.spectrum)
-        if spectrum.kind == "fra" and spectrum.Omega_r == 0.0:  # design on a stable filter
-            spectrum = dataclasses.replace(spectrum, Omega_r=FRA_DESIGN_OMEGA_R)
-        self.design_spectrum = spectrum
-
-    def closed_loop(self, kmh, q0=KHADANGA_Q0):
-        """Closed loop at ``kmh`` km/h: outputs rated accelerations, deflection rates, forces.
-
-        Raises
-        ------
-        ControlError, ValueError
-            If the design fails.
-        """
-        p, plant, vehicle = len(self.performance), self.plant, self.vehicle
-        track = track_model(self.design_spectrum, kmh / 3.6, vehicle.wheelset_x, 2)
-        A, G, B, C, D = augment_with_track(plant, track)
-        Q, R, N = output_weights(C[:p], D[:p], np.asarray(q0, float), "correct",
-                                 input_weight=KHADANGA_FORCE_WEIGHT)
-        controller = lqg(A, B, G, C[p: 2 * p], D[p: 2 * p], Q, R, N, np.eye(1),
-                         np.diag(LQG_SENSOR_NOISE))
-        augmented = with_controller_states(plant, range(p, 2 * p), controller.A_c,
-                                           controller.B_c)
-        closed = with_state_feedback(augmented, controller_gain(plant, controller.C_c))
-        n_y = len(plant.outputs)  # then the actuator forces
-        n_b = len(vehicle.bogies)
-        rows = [*range(2 * p, n_y), *range(n_y, n_y + n_b)]
-        return _select_outputs(closed, rows)
-
-
-def _select_outputs(system, rows):
-    """The system with only the output rows ``rows``."""
-    return dataclasses.replace(
-        system, C=system.C[rows], D_track=system.D_track[rows], D_rate=system.D_rate[rows],
-        D_control=system.D_control[rows], outputs=tuple(system.outputs[i] for i in rows))
+    performance, measured = lqg_outputs(vehicle)
+    spectrum = track_spectrum(config.track.spectrum)
+    if spectrum.kind == "fra" and spectrum.Omega_r == 0.0:  # design on a stable filter
+        spectrum = dataclasses.replace(spectrum, Omega_r=FRA_DESIGN_OMEGA_R)
+    return LqgSuspension(vehicle, [x for _, x in output_points(config, vehicle)], spectrum,
+                         performance, measured, KHADANGA_FORCE_WEIGHT, LQG_SENSOR_NOISE)
 
 
 KINDS = {"PT": "passive", "PIB": "passive", "configured": "passive", "SAT": "semi-active",

@@ -154,7 +154,7 @@ def tune_lqg(config, reduced=None, speeds_kmh=None, device=None, objective="rms_
     """Tune the LQG's performance weights per speed for a ride objective.
 
     Khadanga and Lee's regulator weighs its performance outputs (mid-body and pitch
-    accelerations, both secondary deflections; studies.devices.LqgLoop) with
+    accelerations, both secondary deflections; studies.devices.lqg_suspension) with
     ``q0 = (q_centre, q_pitch, q_deflection, q_deflection)``; the three are searched in log10
     within ``bounds``, at each speed: a scrambled Sobol start of ``n_start`` points, Khadanga and
     Lee's weights (1, 100, 1e3, 1e3) and the previous speed's optimum, then a bounded
@@ -184,7 +184,7 @@ def tune_lqg(config, reduced=None, speeds_kmh=None, device=None, objective="rms_
 
     from coupling.pseudo_excitation import frequency_response
 
-    from .devices import LqgLoop
+    from .devices import lqg_suspension
     from .papers import KHADANGA_Q0
     from .vehicle_model import configured_devices
 
@@ -193,7 +193,7 @@ def tune_lqg(config, reduced=None, speeds_kmh=None, device=None, objective="rms_
                           f"sperling_centre or sperling_worst, got {objective!r}")
     speeds = [float(v) for v in (speeds_kmh or config.track.speeds_kmh)]
     devices = [device] if device is not None else list(configured_devices(config))[:1]
-    loop = LqgLoop(config, build_vehicle(config, devices=devices, reduced=reduced))
+    loop = lqg_suspension(config, build_vehicle(config, devices=devices, reduced=reduced))
     omega, delays, psds = track_inputs(config, loop.vehicle.wheelset_x, speeds)
     lo, hi = np.log10(bounds)
     sobol = qmc.Sobol(3, scramble=True, seed=seed).random(n_start) if n_start else np.empty((0, 3))
