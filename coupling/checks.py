@@ -2,12 +2,13 @@
 
 :class:`ControlError` is raised by every control design that is impossible or numerically
 meaningless; :func:`check_shape` and :func:`check_plant` validate the arrays they are given;
-:func:`positive_value` a length, speed or spacing (ValueError).
+:func:`positive_value` a length, speed or spacing, :func:`check_choice` a named option
+(both ValueError).
 """
 
 import numpy as np
 
-__all__ = ["ControlError", "check_plant", "check_shape", "positive_value"]
+__all__ = ["ControlError", "check_choice", "check_plant", "check_shape", "positive_value"]
 
 
 class ControlError(ValueError):
@@ -41,4 +42,11 @@ def positive_value(name, value):
     value = float(value)
     if not (np.isfinite(value) and value > 0.0):
         raise ValueError(f"{name} must be positive and finite, got {value!r}")
+    return value
+
+
+def check_choice(value, allowed, name):
+    """``value`` if it is one of ``allowed``; ValueError naming ``name`` and the choices."""
+    if value not in allowed:
+        raise ValueError(f"{name}: unknown value {value!r}; allowed: {tuple(allowed)}")
     return value

@@ -17,13 +17,13 @@ import numpy as np
 
 from coupling.control import ControlError
 from coupling.device_lqr import LQR_OUTPUTS, lqr_device_plant
-from coupling.device_tuning import OBJECTIVE_KINDS, ride_objective
 from coupling.lqr_tuning import (
     DeviceWeightsObjective,
     feedback_responses,
     tune_device_weights,
     tune_lqr_weights,
 )
+from coupling.ride_objectives import OBJECTIVE_KINDS, ride_objective
 from coupling.state_space import acceleration, vehicle_state_space
 from coupling.vehicle import vehicle_matrices
 
@@ -95,7 +95,7 @@ def tune_lqr(config, name, reduced=None, speeds_kmh=None, form="correct",
         The passive part of the device (default the variant's, :func:`lqr_tuning_plant`).
     objective : str
         What is minimised at each speed: ``"eq37"`` (Wang et al. 2022's eq. (37)), or a ride
-        objective of :func:`coupling.device_tuning.ride_objective` (``"rms_centre"``,
+        objective of :func:`coupling.ride_objectives.ride_objective` (``"rms_centre"``,
         ``"sperling_centre"``, ``"sperling_worst"``) at the rated points, in the configured
         convention.
     **options
@@ -170,7 +170,7 @@ def tune_lqg(config, reduced=None, speeds_kmh=None, device=None, objective="rms_
     device : coupling.parameters.Device, optional
         The underframe device of the passive vehicle (default the configured one).
     objective : {"rms_centre", "sperling_centre", "sperling_worst"}
-        Of :func:`coupling.device_tuning.ride_objective`, per speed, at the rated points.
+        Of :func:`coupling.ride_objectives.ride_objective`, per speed, at the rated points.
 
     Returns
     -------
