@@ -20,7 +20,8 @@ CHILD = r"""
 import json, resource, sys, time
 import numpy as np
 from fem.carbody import beam_carbody
-from fem.closed_forms import euler_bernoulli_frequencies, timoshenko_frequencies
+from fem.closed_forms import euler_bernoulli_frequencies
+from fem.timoshenko_closed_forms import timoshenko_frequencies
 from fem.eigen import free_free_modes
 from fem.labels import mode_labels
 from fem.properties import BeamSection, thin_walled_box_inertias

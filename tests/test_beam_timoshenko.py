@@ -15,10 +15,11 @@ from numpy.testing import assert_allclose
 from fem.beam_euler_bernoulli import hermite_bending_matrices
 from fem.beam_timoshenko import timoshenko_bending_matrices
 from fem.carbody import beam_carbody
-from fem.closed_forms import euler_bernoulli_frequencies, timoshenko_frequencies
+from fem.closed_forms import euler_bernoulli_frequencies
 from fem.eigen import free_free_modes
 from fem.labels import mode_labels
 from fem.properties import BeamSection
+from fem.timoshenko_closed_forms import timoshenko_frequencies
 
 # A stocky steel beam of rectangular section: L / r = 10 with r = sqrt(I / A) = 0.1 m.
 E, G, KAPPA, RHO = 210e9, 210e9 / 2.6, 5.0 / 6.0, 7850.0

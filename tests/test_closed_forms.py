@@ -7,8 +7,6 @@ import pytest
 from numpy.testing import assert_allclose
 
 from fem.closed_forms import (
-    _timoshenko_characteristic,
-    _timoshenko_transfer_determinant,
     euler_bernoulli_frequencies,
     euler_bernoulli_mode_derivative,
     euler_bernoulli_mode_shapes,
@@ -16,7 +14,11 @@ from fem.closed_forms import (
     free_free_roots,
     normalisation_factor,
     rigid_body_shapes,
+)
+from fem.timoshenko_closed_forms import (
+    timoshenko_characteristic,
     timoshenko_frequencies,
+    timoshenko_transfer_determinant,
 )
 
 EPS = np.finfo(float).eps
@@ -250,13 +252,13 @@ def test_timoshenko_analytic_and_transfer_agree_on_stocky_beam():
 def test_timoshenko_roots_zero_the_full_free_free_determinants():
     beam = steel_beam(10)
     omega = timoshenko_frequencies(12, *beam)  # found from the symmetric/antisymmetric factors
-    full = _timoshenko_characteristic(omega, *beam)
+    full = timoshenko_characteristic(omega, *beam)
     # The scaled full analytic determinant is O(1) (up to ~7 on this beam): rounding-level at
     # the roots.
     assert np.abs(full).max() < 1e-12
     # Both full-length determinants, analytic and det e^{AL}[2:4, 0:2], change sign across each
     # (simple) root: the factorisation and the half-beam transfer lose no root.
-    for det in (_timoshenko_characteristic, _timoshenko_transfer_determinant):
+    for det in (timoshenko_characteristic, timoshenko_transfer_determinant):
         assert np.all(det(omega * (1 - 1e-9), *beam) * det(omega * (1 + 1e-9), *beam) < 0)
 
 

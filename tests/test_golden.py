@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 import yaml
 
-from fem.closed_forms import euler_bernoulli_frequencies, timoshenko_frequencies
+from fem.closed_forms import euler_bernoulli_frequencies
+from fem.timoshenko_closed_forms import timoshenko_frequencies
 from studies.config import BUILTIN_BODIES, builtin_config
 from studies.model import beam_section
 from studies.modes import modal_analysis

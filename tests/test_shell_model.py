@@ -19,7 +19,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from fem.closed_forms import timoshenko_frequencies
 from fem.eigen import free_free_modes
 from fem.plate_meshes import rectangle_quads
 from fem.properties import plate_section
@@ -28,6 +27,7 @@ from fem.shell import shell_model
 from fem.shell_carbody import extruded_carbody, mesh_area
 from fem.shell_labels import SHELL_KINDS, shell_energy_shares, shell_mode_labels
 from fem.shell_mesh import ShellMesh, split_quads
+from fem.timoshenko_closed_forms import timoshenko_frequencies
 
 E, NU, RHO, T = 70e9, 0.33, 2700.0, 0.02
 WIDTH, HEIGHT = 0.5, 0.7
