@@ -54,6 +54,7 @@ __all__ = [
     "LqrWeightsResult",
     "eq37_objective",
     "feedback_responses",
+    "local_search",
     "lqr_weights_gain",
     "tune_device_weights",
     "tune_lqr_weights",
@@ -218,6 +219,48 @@ def _to_weights(z, bounds=WEIGHT_BOUNDS):
     return np.clip(10.0 ** np.asarray(z, float), lo, hi)  # clip: 10**log10(b) may round
 
 
+def local_search(f, candidates, lo, hi, step=1.0, xatol=0.02, fatol=1e-5,
+                 max_evaluations=120):
+    """The best of ``candidates``, then a bounded Nelder-Mead search from it.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(z) -> float`` on points ``z`` of the box ``[lo, hi]^d`` (e.g. log10 weights);
+        ``inf`` for a refused point.
+    candidates : sequence of (d,) float
+        Start points (a global sample, given starts); each is evaluated.
+    lo, hi : float
+        The box, the same in every coordinate.
+    step : float
+        Edge of the initial simplex (turned inwards at the upper bound).
+    xatol, fatol, max_evaluations
+        Nelder-Mead's simplex and objective tolerances and its evaluation budget.
+
+    Returns
+    -------
+    z : (d,) float ndarray or None
+        The best point, None if every candidate scored inf.
+    value : float
+        ``f`` there (``inf`` if none); never worse than the best candidate.
+    values : list of float
+        ``f`` at each candidate, in order.
+    """
+    values = [f(z) for z in candidates]
+    best = int(np.argmin(values))
+    z0 = np.asarray(candidates[best], float)
+    if not np.isfinite(values[best]):
+        return None, np.inf, values
+    simplex = np.vstack([z0] + [z0 + step * unit * (1.0 if z0[i] + step <= hi else -1.0)
+                                for i, unit in enumerate(np.eye(len(z0)))])
+    found = minimize(f, z0, method="Nelder-Mead", bounds=[(lo, hi)] * len(z0),
+                     options=dict(initial_simplex=simplex, xatol=xatol, fatol=fatol,
+                                  maxfev=max_evaluations))
+    if found.fun <= values[best]:
+        return np.asarray(found.x, float), float(found.fun), values
+    return z0, float(values[best]), values
+
+
 def tune_lqr_weights(plant, responses, track_psds, form="correct", input_weight=0.0,
                      start_weights=None, n_start=32, seed=0, step=1.0, xatol=0.02,
                      fatol=1e-5, max_evaluations=120, bounds=WEIGHT_BOUNDS, score=None):
@@ -272,7 +315,6 @@ def tune_lqr_weights(plant, responses, track_psds, form="correct", input_weight=
     if len(bounds) != 2 or not 0.0 < bounds[0] < bounds[1]:
         raise ValueError(f"bounds: expected (low, high) with 0 < low < high, got {bounds!r}")
     lo, hi = np.log10(bounds)
-    box = [(lo, hi)] * 3
     points = np.empty((0, 3))
     if n_start:
         sample = qmc.Sobol(3, scramble=True, seed=seed).random(n_start)
@@ -305,17 +347,9 @@ def tune_lqr_weights(plant, responses, track_psds, form="correct", input_weight=
             candidates.append(z_start)
         if previous is not None:
             candidates.append(previous)
-        values = [f(z) for z in candidates]
-        best = int(np.argmin(values))
-        z0 = np.asarray(candidates[best], float)
-        if np.isfinite(values[best]):
-            simplex = np.vstack([z0] + [z0 + step * e * (1.0 if z0[i] + step <= hi else -1.0)
-                                        for i, e in enumerate(np.eye(3))])
-            found = minimize(f, z0, method="Nelder-Mead", bounds=box,
-                             options=dict(initial_simplex=simplex, xatol=xatol, fatol=fatol,
-                                          maxfev=max_evaluations))
-            z, value = (found.x, found.fun) if found.fun <= values[best] else (z0, values[best])
-            previous = np.asarray(z, float)
+        z, value, _ = local_search(f, candidates, lo, hi, step, xatol, fatol, max_evaluations)
+        if z is not None:
+            previous = z
             weights, error = _to_weights(z, bounds), None
         else:
             weights, value, error = None, np.inf, refusal[0]

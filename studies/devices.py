@@ -54,8 +54,9 @@ from .papers import (
 from .ride import ride_study
 from .vehicle_model import build_vehicle, configured_devices
 
-__all__ = ["DEVICES", "KINDS", "lqg_suspension", "device_ride", "device_systems", "output_points",
-           "paper_weights", "semi_active_loops", "semi_active_ranges", "variant_device"]
+__all__ = ["DEVICES", "KINDS", "at_nearest_speed", "lqg_suspension", "device_ride",
+           "device_systems", "output_points", "paper_weights", "semi_active_loops",
+           "semi_active_ranges", "variant_device"]
 
 DEVICES = ("PT", "PIB", "SAT", "SAIB", "LQG")
 FORCE_WEIGHT = KHADANGA_FORCE_WEIGHT  # 1/N^2 on the LQR device force, as the LQG
@@ -113,6 +114,11 @@ def _design_device(config, name, design):
     return dataclasses.replace(device, **parameters) if parameters else device
 
 
+def at_nearest_speed(by_speed, kmh):
+    """The value of ``by_speed`` (speed in km/h as text -> value) at the speed nearest ``kmh``."""
+    return by_speed[min(by_speed, key=lambda key: abs(float(key) - kmh))]
+
+
 def _weights(name, kmh, design):
     """The LQR weights at a speed: the design's at its nearest tuned speed, else the paper's.
 
@@ -120,9 +126,7 @@ def _weights(name, kmh, design):
     """
     if design is None or "weights" not in design:
         return paper_weights(name, kmh)
-    tuned = design["weights"]
-    nearest = min(tuned, key=lambda key: abs(float(key) - kmh))
-    return tuned[nearest]
+    return at_nearest_speed(design["weights"], kmh)
 
 
 def semi_active_loops(config, name, reduced=None, speeds_kmh=None, design=None):
@@ -229,7 +233,7 @@ def _lqg_weights(kmh, design):
     tuned = (design or {}).get("lqg_weights")
     if not tuned:
         return KHADANGA_Q0
-    return np.asarray(tuned[min(tuned, key=lambda key: abs(float(key) - kmh))], float)
+    return np.asarray(at_nearest_speed(tuned, kmh), float)
 
 
 def lqg_suspension(config, vehicle):

@@ -16,6 +16,7 @@ from reduction.export import write_reduced
 
 from .config import source_label
 from .convergence import format_convergence, summary_counts
+from .devices import at_nearest_speed
 from .io import write_json_atomic, write_text_atomic
 from .plots import (
     comfort_figure,
@@ -29,7 +30,6 @@ from .report_devices import (
     conclusions,
     designs_section,
     device_table,
-    nearest_weights,
     ranking_section,
     realisation_section,
     speeds_of,
@@ -74,7 +74,7 @@ def design_rows(designs, speeds):
         for kmh in speeds:
             q = [None] * 3
             if "weights" in d:
-                q = nearest_weights(d["weights"], kmh) or q
+                q = at_nearest_speed(d["weights"], kmh) or q
             rows.append([name, designs["designs"], kmh, p["stiffness"], p["damping"],
                          p["inertance"], *q])
     return rows

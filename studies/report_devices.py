@@ -5,13 +5,10 @@ studies.devices and the designs of studies.run.run_designs: the realisable value
 result has them (semi-active forces realised), else the linear ones.
 """
 
+from .devices import at_nearest_speed
+
 __all__ = ["TIE", "active_section", "conclusions", "designs_section", "device_table",
-           "nearest_weights", "ranking_section", "realisation_section", "speeds_of"]
-
-
-def nearest_weights(weights, kmh):
-    """The weights (speed in km/h as text -> value) at the speed nearest ``kmh``."""
-    return weights[min(weights, key=lambda key: abs(float(key) - kmh))]
+           "ranking_section", "realisation_section", "speeds_of"]
 
 
 TIE = 1e-3  # realisable centre RMS values within 0.1 % rank alike in the conclusions
@@ -98,7 +95,7 @@ def designs_section(results):
         for name, d in lqr.items():
             cells = []
             for kmh in speeds:
-                q = nearest_weights(d["weights"], kmh)
+                q = at_nearest_speed(d["weights"], kmh)
                 cells.append("none" if q is None else ", ".join(f"{w:.2g}" for w in q))
             lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return lines + [""]

@@ -20,6 +20,7 @@ from coupling.device_lqr import LQR_OUTPUTS, lqr_device_plant
 from coupling.lqr_tuning import (
     DeviceWeightsObjective,
     feedback_responses,
+    local_search,
     tune_device_weights,
     tune_lqr_weights,
 )
@@ -179,7 +180,6 @@ def tune_lqg(config, reduced=None, speeds_kmh=None, device=None, objective="rms_
         (speed in km/h as text -> q0), ``objective`` (``paper``, ``tuned``: per speed, null
         where every design failed), ``objective_kind``, ``evaluations``, ``errors``.
     """
-    from scipy.optimize import minimize
     from scipy.stats import qmc
 
     from coupling.pseudo_excitation import frequency_response
@@ -224,23 +224,14 @@ def tune_lqg(config, reduced=None, speeds_kmh=None, device=None, objective="rms_
         candidates = [paper, *(lo + sobol * (hi - lo))]
         if previous is not None:
             candidates.append(previous)
-        values = [f(z) for z in candidates]
-        best = int(np.argmin(values))
+        z, value, values = local_search(f, candidates, lo, hi, 1.0, 0.1, 1e-3, max_evaluations)
         key = f"{kmh:g}"
         out["paper_weights"][key] = KHADANGA_Q0.tolist()
-        out["objective"]["paper"].append(_finite(values[0]))
-        if np.isfinite(values[best]):
-            z0 = np.asarray(candidates[best], float)
-            found = minimize(f, z0, method="Nelder-Mead", bounds=[(lo, hi)] * 3,
-                             options=dict(xatol=0.1, fatol=1e-3, maxfev=max_evaluations,
-                                          initial_simplex=np.vstack(
-                                              [z0] + [z0 + unit * (1.0 if z0[i] + 1.0 <= hi
-                                                                   else -1.0)
-                                                      for i, unit in enumerate(np.eye(3))])))
-            z, value = (found.x, found.fun) if found.fun <= values[best] else (z0, values[best])
-            previous = np.asarray(z, float)
+        out["objective"]["paper"].append(_finite(values[0]))  # candidates[0]: the paper's
+        if z is not None:
+            previous = z
             out["lqg_weights"][key] = weights(z).tolist()
-            out["objective"]["tuned"].append(float(value))
+            out["objective"]["tuned"].append(value)
             out["errors"].append(None)
         else:
             out["lqg_weights"][key] = None
