@@ -25,10 +25,10 @@ import time
 CASES = [
     # (case, size, python code or CLI args, target)
     ("beam modes, Euler-Bernoulli", "10 000 elements, 20 modes",
-     "from studies.config import parse_config; from studies.modes import modal_analysis; "
+     "from studies.config import parse_config; from studies.models.modes import modal_analysis; "
      "modal_analysis(parse_config({'carbody': {'beam': {'elements': 10000}}}))", "< 5 s"),
     ("beam modes, Timoshenko", "100 000 elements, 20 modes",
-     "from studies.config import parse_config; from studies.modes import modal_analysis; "
+     "from studies.config import parse_config; from studies.models.modes import modal_analysis; "
      "modal_analysis(parse_config({'carbody': {'beam': {'theory': 'timoshenko', "
      "'elements': 100000}}}))", "< 20 s"),
     ("shell element matrices", "100 352 triangles, K and M (shell_assembly.py: quads, mesh)",
@@ -37,30 +37,30 @@ CASES = [
      "n, t = rectangle_triangles(10.0, 10.0, 224, 224); "
      "shell_triangle_matrices(n[t], plate_section(200e9, 0.3, 8000.0, 0.05))", "< 5 s"),
     ("shell modes, default body", "41 k DOF, 80 modes",
-     ["reduce", "studies/defaults/wang2022_shell.yaml", "--out", "{tmp}/body"], "< 30 s"),
+     ["reduce", "studies/config/defaults/wang2022_shell.yaml", "--out", "{tmp}/body"], "< 30 s"),
     ("PEM ride, default beam vehicle", "4 speeds, 2500 lines", ["ride"], "< 5 s"),
     ("reproduce Wang et al. 2022", "4 devices x 6 speeds, time domain", ["reproduce", "wang2022"],
      "< 30 s"),
     ("mode-count convergence, default beam", "0..20 modes, mesh study",
      ["convergence", "--json", "{tmp}/conv.json"], "< 20 s"),
     ("viewer HTML, default shell", "3 modes",
-     ["view", "studies/defaults/wang2022_shell.yaml", "--mode", "1", "2", "3", "--html",
+     ["view", "studies/config/defaults/wang2022_shell.yaml", "--mode", "1", "2", "3", "--html",
       "{tmp}/modes.html"], "< 30 s"),
     ("sweep, default shell vehicle", "3 values x 4 devices x 6 speeds, cold cache, 2 processes",
      "import sys, tempfile; sys.path.insert(0, 'benchmarks'); from sweep import sweep_config; "
-     "from studies.sweep import sweep; d = tempfile.TemporaryDirectory(); "
+     "from studies.analyses.sweep import sweep; d = tempfile.TemporaryDirectory(); "
      "sweep(sweep_config(False), cache_dir=d.name, progress=False); d.cleanup()", "< 30 s"),
     ("carbody run (the main job)", "default shell vehicle, 5 devices",
      ["run", "--out", "{tmp}/report"], "< 300 s"),
 ]
 FULL = [
     ("shell modes, fine mesh", "element 0.1 m (~250 k DOF), 30 modes",
-     "from studies.config import builtin_config; from studies.modes import modal_analysis; "
+     "from studies.config import builtin_config; from studies.models.modes import modal_analysis; "
      "import dataclasses as d; c = builtin_config('wang2022_shell'); "
      "modal_analysis(d.replace(c, carbody=d.replace(c.carbody, shell=d.replace("
      "c.carbody.shell, element_size=0.1))))", "< 120 s"),
     ("shell convergence, default", "0..80 modes, mesh study",
-     ["convergence", "studies/defaults/wang2022_shell.yaml", "--json", "{tmp}/sconv.json"],
+     ["convergence", "studies/config/defaults/wang2022_shell.yaml", "--json", "{tmp}/sconv.json"],
      "< 300 s"),
 ]
 

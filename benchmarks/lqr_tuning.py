@@ -6,12 +6,12 @@ Usage::
 
 Prints vehicle | speed | evaluations | LQR designs | seconds | eq. (37) objective with the
 paper's weights -> tuned, for SAIB on Wang et al. 2022's beam vehicle (the settings of
-tests/test_tuning.py: correct form, input weight 1e-12 1/N^2) and on the default FE shell
-vehicle (``wang2022_shell``, studies.devices' settings, the search budget of its ``tuning``
-section, as ``carbody run`` uses it; ``--objective rms_centre`` is what the run tunes for),
-then the time of one LQR design on each plant and the swarm of Wang et al. 2022 (80 x 300,
-seed 0) on the beam vehicle, whose best objectives are tests/test_tuning.py's regression values.
-Target (2 cores): <= 10 s per speed on the FE body.
+tests/test_controller_tuning.py: correct form, input weight 1e-12 1/N^2) and on the default FE shell
+vehicle (``wang2022_shell``, studies.analyses.device_variants' settings, the search budget of its
+``tuning`` section, as ``carbody run`` uses it; ``--objective rms_centre`` is what the run tunes
+for), then the time of one LQR design on each plant and the swarm of Wang et al. 2022 (80 x 300,
+seed 0) on the beam vehicle, whose best objectives are tests/test_controller_tuning.py's regression
+values. Target (2 cores): <= 10 s per speed on the FE body.
 """
 
 import argparse
@@ -19,14 +19,15 @@ import time
 
 import numpy as np
 
+from coupling.lqr_swarm_tuning import tune_device_weights
 from coupling.lqr_tuning import lqr_weights_gain
 from coupling.vehicle import vehicle_matrices
+from studies.analyses.controller_tuning import lqr_tuning_plant, tune_lqr
+from studies.analyses.device_systems import paper_weights
+from studies.analyses.tuning import lqr_options
 from studies.config import builtin_config
-from studies.devices import paper_weights
-from studies.reduce import fe_reduced_body
-from studies.tune import lqr_options
-from studies.tuning import lqr_tuning_plant, tune_device_weights, tune_lqr
-from studies.vehicle_model import build_vehicle
+from studies.models.reduced_body import fe_reduced_body
+from studies.models.vehicle import build_vehicle
 
 FE_OPTIONS = lqr_options(builtin_config("wang2022_shell").tuning)  # carbody run's budget
 

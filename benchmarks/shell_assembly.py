@@ -27,7 +27,8 @@ import numpy as np
 case, n_elements, repeat = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 times = []
 if case == "default mesh":
-    from fem.shell_carbody import check_conforming, extruded_carbody, wang2022_default
+    from fem.shell_carbody import extruded_carbody, wang2022_default
+    from fem.shell_mesh import check_conforming
     for _ in range(repeat):
         t0 = time.perf_counter()
         mesh = extruded_carbody(**wang2022_default(0.05))

@@ -22,7 +22,7 @@ import dataclasses, json, resource, sys, time
 import numpy as np
 import scipy.sparse.linalg as spla
 from studies.config import builtin_config
-from studies.model import build_model
+from studies.models.carbody import build_model
 from fem.eigen import DEFAULT_SHIFT, free_free_modes
 size, n_modes, route = float(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 config = builtin_config("wang2022_shell")

@@ -45,7 +45,7 @@ from fem.eigen import free_free_modes
 from fem.properties import plate_section
 from fem.shell import shell_model
 from fem.shell_carbody import extruded_carbody
-from studies.export_inp import write_inp
+from studies.report.inp_deck import write_inp
 size, n_modes, deck = float(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 L, W, H, t, E, nu, rho = (float(v) for v in sys.argv[4:11])
 t0 = time.perf_counter()
@@ -114,7 +114,7 @@ def run_ours(size, n_modes, deck, blas_threads):
 
 def run_ccx(deck, timeout):
     """Solve ``deck`` with ccx: frequencies (Hz, all modes; None if it failed or was stopped)."""
-    from studies.export_inp import read_ccx_frequencies
+    from studies.report.inp_deck import read_ccx_frequencies
 
     env = dict(os.environ, OMP_NUM_THREADS="2", CCX_NPROC_EQUATION_SOLVER="1")
     stem = deck[:-4]

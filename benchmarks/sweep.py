@@ -26,8 +26,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from studies.analyses.sweep import sweep
 from studies.config import builtin_config
-from studies.sweep import sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 TIMING = ("executor", "seconds", "resumed_points")

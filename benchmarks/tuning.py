@@ -35,9 +35,9 @@ from coupling.device_tuning import (  # noqa: E402
     device_response,
     tune_passive,
 )
+from coupling.spectral import frequency_grid, track_input_psd  # noqa: E402
 from coupling.state_space import acceleration  # noqa: E402
 from coupling.track import track_spectrum  # noqa: E402
-from studies.ride import frequency_grid, track_input_psd  # noqa: E402
 
 SPEEDS_KMH = np.linspace(200.0, 350.0, 6)
 BOUNDS = {"stiffness": (1e4, 1e7), "damping": (1e2, 1e6), "inertance": (10.0, 1e5)}
@@ -54,7 +54,7 @@ def time_run():
 
     with tempfile.TemporaryDirectory() as out:
         results = run_study(builtin_config(DEFAULT_RUN_CONFIG), out)
-    seconds = results["seconds"]
+    seconds = results.seconds
     print(f"\ncarbody run, built-in {DEFAULT_RUN_CONFIG}: step | seconds")
     for step, value in seconds.items():
         print(f"{step:<16} | {value:8.1f}")
@@ -66,8 +66,8 @@ def time_run():
 def shell_vehicle():
     """The built-in shell vehicle with its 80-mode reduced FE carbody (not timed)."""
     from studies.config import builtin_config
-    from studies.reduce import fe_reduced_body
-    from studies.vehicle_model import build_vehicle
+    from studies.models.reduced_body import fe_reduced_body
+    from studies.models.vehicle import build_vehicle
 
     config = builtin_config("wang2022_shell")
     return build_vehicle(config, reduced=fe_reduced_body(config))

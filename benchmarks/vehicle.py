@@ -20,6 +20,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 from vehicles import PIB, wang2022_vehicle  # noqa: E402
 
+from coupling.device_lqr import lqr_device_gain  # noqa: E402
+from coupling.lqr_swarm_tuning import tune_device_weights  # noqa: E402
 from coupling.pseudo_excitation import pseudo_excitation_psd  # noqa: E402
 from coupling.state_space import (  # noqa: E402
     acceleration,
@@ -30,8 +32,6 @@ from coupling.state_space import (  # noqa: E402
 from coupling.track import german_spectrum  # noqa: E402
 from coupling.vehicle import vehicle_matrices  # noqa: E402
 from fem.closed_forms import free_free_roots  # noqa: E402
-from studies.papers import lqr_device_gain  # noqa: E402
-from studies.tuning import tune_device_weights  # noqa: E402
 
 OMEGA = np.linspace(0.6 * np.pi, 200 * np.pi, 2500)
 

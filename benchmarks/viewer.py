@@ -25,8 +25,11 @@ from pathlib import Path
 import numpy as np
 
 from fem.shell_carbody import extruded_carbody, wang2022_default
-from studies.viewer import LiveServer, ModeSet, build_scene, pack_commands, write_html
-from studies.viewer_geometry import split_quads
+from studies.viewer.geometry import split_quads
+from studies.viewer.mode_set import ModeSet
+from studies.viewer.page import pack_commands, write_html
+from studies.viewer.scene import build_scene
+from studies.viewer.server import LiveServer
 
 CHROMIUM = "/usr/bin/chromium"
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",

@@ -3,24 +3,31 @@
 Layout, one job per module:
 
 - ``parameters``: the vehicle's data (modal carbody, bogies, suspensions, devices);
+  ``reduced_carbody``: a reduced FE body (reduction's exchange file) as the vehicle's carbody;
 - ``vehicle``: its second-order equations M q'' + C q' + K q = E_k u + E_c u' + B_f f;
 - ``state_space``: first-order form, outputs, closing the loop;
-- ``track``: track irregularity spectra and random profiles; ``delays``: wheelset delays,
-  exact and Pade; ``track_model``: the track as a state-space model for LQG design;
-- ``pseudo_excitation``: output spectra on a random track (PEM);
+- ``track``: track irregularity spectra and their shaping filters; ``track_realisation``:
+  seeded random profiles; ``delays``: wheelset delays, exact and Pade; ``track_model``: the
+  track as a state-space model for LQG design;
+- ``spectral``: the frequency grid, the one quadrature of a one-sided PSD (RMS, line
+  amplitudes, the two spectral conventions) and the track input PSD;
+- ``pseudo_excitation``: output spectra and covariances on a random track (PEM); ``ride``:
+  spectra, RMS and comfort of a vehicle over a speed range; ``ride_objectives``: the ride
+  objectives the tunings minimise;
+- ``comfort``: Sperling index, EN 12299 / ISO 2631 weightings;
 - ``simulate``: time-domain response, semi-active control realised by an adjustable damper and
   inerter; ``realisation``: linear against realised semi-active ride on a random track, with
-  the statistical error of its RMS values;
+  the statistical error of its RMS values (``sample_statistics``);
 - ``control``: LQR, Kalman filter, LQG, realisability, on ``riccati`` (the Riccati
   equations), ``controllability`` (staircase and PBH tests) and ``semi_active`` (clipping a
-  demanded force to what a damper or inerter can give); ``swarm``: particle-swarm tuning;
-  ``lqr_tuning``: fast per-speed tuning of Wang et al. 2022's LQR weights (global start and
-  bounded Nelder-Mead on its eq. (37));
+  demanded force to what a damper or inerter can give, and its power);
+- ``device_lqr``: Wang et al. 2022's LQR of the device force; ``lqg_suspension``: Khadanga and
+  Lee's LQG active secondary suspension;
 - ``device_tuning``: passive tuning of one underframe device's k, c, b from one open-loop solve;
-- ``reduced_carbody``: a reduced FE body (reduction's exchange file) as the vehicle's carbody;
-- ``spectral``: the one quadrature of a one-sided PSD (RMS, line amplitudes, the two
-  spectral conventions);
-- ``comfort``: Sperling index, EN 12299 / ISO 2631 weightings.
+  ``lqr_tuning``: fast per-speed tuning of Wang et al. 2022's LQR weights (global start and
+  bounded Nelder-Mead on its eq. (37)); ``lqr_swarm_tuning``: the paper's own particle swarm
+  of the same objective (``swarm``);
+- ``checks``: the errors and input checks the modules share.
 
 Depends on :mod:`fem` (closed-form beam modes); used by :mod:`studies`.
 """

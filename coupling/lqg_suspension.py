@@ -5,7 +5,8 @@ weighs the performance outputs with weights ``q0`` and a force weight, the Kalma
 the measured outputs with the given sensor noise, both designed on the track's shaping filter
 at the speed with second-order Pade wheel delays (coupling.track_model). The closed loop has
 the accelerations at the rated points, the secondary deflection rates and the actuator forces
-as outputs. Arrays and dataclasses only; studies.devices builds it from a configuration.
+as outputs. Arrays and dataclasses only; studies.analyses.device_variants builds it from a
+configuration.
 """
 
 import dataclasses

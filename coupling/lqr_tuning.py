@@ -24,12 +24,11 @@ one closed loop from precomputed open-loop responses
 the Riccati-residual and closed-loop-stability checks of :func:`coupling.control.lqr`) scores
 ``inf``; if every design of a speed is refused, its result carries the reason.
 
-:func:`tune_device_weights` is Wang et al. 2022's own search, the particle swarm (80 x 300) of
-the same objective at one speed (:class:`DeviceWeightsObjective` is picklable, so an executor's
-``map`` can evaluate the particles).
+Wang et al. 2022's own search, the particle swarm (80 x 300) of the same objective at one
+speed, is :func:`coupling.lqr_swarm_tuning.tune_device_weights`.
 
-Validation (tests/test_tuning.py): within 1 % of the 80 x 300 swarm's best objective on Wang
-et al. 2022's vehicle at 200 and 350 km/h with about 100 evaluations per speed, never worse
+Validation (tests/test_controller_tuning.py): within 1 % of the 80 x 300 swarm's best objective on
+Wang et al. 2022's vehicle at 200 and 350 km/h with about 100 evaluations per speed, never worse
 than the starting weights, the reported objective equal to an independent PEM evaluation of the
 closed loop to 1e-9.
 """
@@ -42,21 +41,16 @@ from scipy.optimize import minimize
 from scipy.stats import qmc
 
 from .control import ControlError, lqr, output_weights
-from .device_lqr import lqr_device_gain, lqr_device_plant
 from .pseudo_excitation import FeedbackResponse, feedback_response
-from .spectral import frequency_grid, rms_from_psd, track_input_psd
-from .swarm import particle_swarm
-from .track import track_spectrum
+from .spectral import rms_from_psd
 
 __all__ = [
     "WEIGHT_BOUNDS",
-    "DeviceWeightsObjective",
     "LqrWeightsResult",
     "eq37_objective",
     "feedback_responses",
     "local_search",
     "lqr_weights_gain",
-    "tune_device_weights",
     "tune_lqr_weights",
 ]
 
@@ -357,58 +351,3 @@ def tune_lqr_weights(plant, responses, track_psds, form="correct", input_weight=
         results.append(LqrWeightsResult(weights, float(value), start, start_value, count[0],
                                         designs.solved - solved_before, error, start_error))
     return results
-
-
-class DeviceWeightsObjective:
-    """Wang et al. 2022's eq. (37) for LQR weights (q1, q2, q3): picklable, for any executor's map.
-
-    The sum over the outputs of eq. (26) (z_b'' of the rigid-body bounce, theta_b'', z_3'', the
-    rows of :data:`coupling.device_lqr.LQR_OUTPUTS`) of the closed-loop RMS over the passive (no
-    force) RMS; a design the LQR refuses (:func:`coupling.device_lqr.lqr_device_design`) is
-    infinitely bad.
-    """
-
-    def __init__(self, plant, responses, omega, track_psd, form, input_weight):
-        self.plant, self.responses = plant, responses
-        self.omega, self.track_psd = omega, track_psd
-        self.form, self.input_weight = form, input_weight
-        self.reference = self.rms(responses.Y_track)
-
-    def rms(self, outputs):
-        """RMS of the first three outputs, from responses per unit track amplitude."""
-        return rms_from_psd(self.omega, np.abs(outputs[:, :3]) ** 2 * self.track_psd[:, None])
-
-    def __call__(self, weights):
-        """The objective at ``weights`` (q1, q2, q3); ``inf`` for a failed design."""
-        try:
-            gain = lqr_device_gain(None, weights, self.form, self.input_weight, self.plant)
-        except ControlError:
-            return np.inf
-        return float(np.sum(self.rms(self.responses.closed_loop(gain)) / self.reference))
-
-
-def tune_device_weights(matrices, kmh, form="correct", input_weight=1e-12, n_particles=80,
-                        n_iterations=300, seed=0, convention="physical", spectrum=None,
-                        map=None):
-    """Particle-swarm tuning of Wang et al. 2022's LQR weights (q1, q2, q3) at one speed.
-
-    Wang et al. 2022 section 3: 80 particles, 300 iterations, inertia 0.58, acceleration 1.52, each
-    weight between 1e-6 and 1e6 searched in log scale; the objective is its eq. (37)
-    (:class:`DeviceWeightsObjective`). ``map`` evaluates the particles of an iteration, e.g.
-    ``ex.map`` of a studies.executor: local processes or a Dask cluster, same result.
-
-    Returns
-    -------
-    coupling.swarm.SwarmResult
-    """
-    spectrum = spectrum or track_spectrum("german_low")
-    plant = lqr_device_plant(matrices)
-    x = matrices.vehicle.wheelset_x
-    v = kmh / 3.6
-    omega, _ = frequency_grid((0.3, 100.0), 2500)
-    S = track_input_psd(spectrum, omega, v, convention)
-    objective = DeviceWeightsObjective(plant, feedback_response(plant, omega, (x - x[0]) / v),
-                                       omega, S, form, input_weight)
-    return particle_swarm(objective, [1e-6] * 3, [1e6] * 3, n_particles=n_particles,
-                          n_iterations=n_iterations, inertia=0.58, acceleration=1.52,
-                          log_scale=True, seed=seed, map=map)

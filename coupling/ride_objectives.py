@@ -53,7 +53,7 @@ def output_sperling(responses, track_psds, omega, convention="physical"):
 
     ``"physical"``: :func:`coupling.comfort.sperling_index_from_psd` with its defaults;
     ``"paper"``: its line sum, ``method="lines", low_frequency="exclude"`` (Wang et al. 2022
-    eqs. (22), (42)-(44), as studies.ride). Arguments as :func:`output_rms`.
+    eqs. (22), (42)-(44), as studies.analyses.ride). Arguments as :func:`output_rms`.
     """
     psd = _per_speed(responses, track_psds)
     options = ({} if check_choice(convention, PSD_CONVENTIONS, "convention") == "physical" else

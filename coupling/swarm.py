@@ -111,8 +111,8 @@ def particle_swarm(objective, lower, upper, n_particles=80, n_iterations=300, in
         failed designs (``inf``); others propagate.
     map : callable, optional
         ``map(f, points) -> values`` in the order of ``points``: how the particles of one
-        iteration are evaluated, e.g. ``ex.map`` of a studies.executor (then ``objective`` and
-        ``catch`` must be picklable). Default: the builtin map, one after another. Not with
+        iteration are evaluated, e.g. ``ex.map`` of a studies.analyses.executor (then ``objective``
+        and ``catch`` must be picklable). Default: the builtin map, one after another. Not with
         ``vectorised``.
 
     Returns

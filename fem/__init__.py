@@ -10,14 +10,16 @@ Conventions used throughout the package:
 - ``K`` and ``M`` are ``scipy.sparse`` CSR arrays.
 - A carbody lies along global x with z up; vertical bending is bending in the x-z plane.
 
-Layout, one job per module: beam elements (``beam_euler_bernoulli``, ``beam_timoshenko``),
-their local frames (``frames``) and interpolation (``beam_interpolation``), section properties
+Layout, one job per module: the carbody as one description and the call that builds its
+model (``description``); beam elements (``beam_euler_bernoulli``, ``beam_timoshenko``), their
+local frames (``frames``) and interpolation (``beam_interpolation``), section properties
 (``properties``, ``section_properties``), the beam body (``carbody``); shell elements
 (``shell_quad``, ``shell_triangle``), their assembly (``shell``), the parametric shell body
-(``shell_carbody``, ``shell_mesh``), imported meshes (``mesh_import``) and plate test meshes
-(``plate_meshes``); shared pieces (``mesh``, ``dofs``,
-``assembly``, ``rigid_body``); free-free modes (``eigen``), their labels (``labels``,
-``shell_labels``) and the closed forms they are validated against (``closed_forms``).
+(``shell_carbody``, its end walls ``shell_end_wall``), shell meshes (``shell_mesh``), imported
+meshes (``mesh_import``) and plate test meshes (``plate_meshes``); shared pieces (``mesh``,
+``dofs``, ``assembly``, ``rigid_body``); free-free modes (``eigen``), their labels
+(``labels``, ``shell_labels``) and the closed forms they are validated against
+(``closed_forms``, ``timoshenko_closed_forms``).
 """
 
 from .beam_euler_bernoulli import euler_bernoulli_matrices

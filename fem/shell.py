@@ -1,6 +1,6 @@
 """Shell carbody models: assembly of quadrilateral and triangular shell elements.
 
-A :class:`ShellModel` is built from a surface mesh (fem.shell_carbody.ShellMesh: nodes, quads,
+A :class:`ShellModel` is built from a surface mesh (fem.shell_mesh.ShellMesh: nodes, quads,
 triangles, group per element) and one :class:`fem.properties.ShellSection` per group, plus
 optional lumped masses. Every node carries six DOF (fem.dofs). The element matrices come
 from fem.shell_quad (24 x 24) and fem.shell_triangle (18 x 18), in the global frame; both take

@@ -33,7 +33,7 @@ Mesh layout
 
 The default body (:func:`wang2022_default`) at ``element_size`` 0.25 m has 6 870 nodes
 (41 220 DOF) and 6 624 quads; at 0.05 m 122 182 nodes (733 092 DOF) and 120 992 quads,
-generated in about 0.02 s (:func:`check_conforming` takes about 0.3 s;
+generated in about 0.02 s (:func:`fem.shell_mesh.check_conforming` takes about 0.3 s;
 benchmarks/shell_assembly.py).
 """
 
@@ -43,24 +43,10 @@ from collections.abc import Mapping
 
 import numpy as np
 
-# ShellMesh and its utilities moved to fem.shell_mesh; re-exported here for existing imports.
-from .shell_mesh import (
-    ShellMesh,
-    boundary_edges,
-    check_conforming,
-    face_areas,
-    face_normals,
-    merge_coincident,
-    mesh_area,
-    remove_unused_nodes,
-)
+from .shell_end_wall import end_wall_quads
+from .shell_mesh import ShellMesh, remove_unused_nodes
 
-__all__ = [
-    "GROUP_NAMES", "extruded_carbody", "section_ring", "wang2022_default",
-    # re-exported from fem.shell_mesh
-    "ShellMesh", "boundary_edges", "check_conforming", "face_areas", "face_normals",
-    "merge_coincident", "mesh_area", "remove_unused_nodes",
-]
+__all__ = ["GROUP_NAMES", "extruded_carbody", "section_ring", "wang2022_default"]
 
 GROUP_NAMES = ("floor", "side", "roof", "end")
 FLOOR, SIDE, ROOF, END = range(4)
@@ -219,88 +205,6 @@ def _frame_stations(spec, length, tol):
 
 # --- end wall -------------------------------------------------------------------------------
 
-def _coons(bottom, top, left, right):
-    """Transfinite (Coons) patch: (ni + 1, nj + 1, 2) points from four boundary polylines."""
-    u = np.linspace(0.0, 1.0, len(bottom))[:, None, None]
-    v = np.linspace(0.0, 1.0, len(left))[None, :, None]
-    corners = ((1 - u) * (1 - v) * bottom[0] + u * (1 - v) * bottom[-1]
-               + (1 - u) * v * top[0] + u * v * top[-1])
-    return ((1 - v) * bottom[:, None] + v * top[:, None] + (1 - u) * left[None] + u * right[None]
-            - corners)
-
-
-def _block_quads(ni, nj, offset=0):
-    """Quads of a structured (ni + 1) x (nj + 1) block numbered i * (nj + 1) + j."""
-    i, j = np.meshgrid(np.arange(ni), np.arange(nj), indexing="ij")
-    a = (i * (nj + 1) + j).ravel() + offset
-    return np.column_stack([a, a + nj + 1, a + nj + 2, a + 1])
-
-
-def _quarter_disc(n_r, m):
-    """Blocks of the unit quarter disc, local (a, b) coordinates, arc with 2 m segments.
-
-    The kite O, A = (rho, 0), P (at radius rho on the diagonal), B = (0, rho), rho = m / n_r,
-    has m x m cells; each arc block (A, F = (1, 0), Q on the arc at 45 deg, P and its mirror
-    image) has (n_r - m) x m, so both radii carry n_r equal segments.
-    """
-    k, rho = n_r - m, m / n_r
-    A, P, B = np.array([rho, 0.0]), rho * np.sqrt(0.5) * np.ones(2), np.array([0.0, rho])
-    Q, F = np.sqrt(0.5) * np.ones(2), np.array([1.0, 0.0])
-    s, t = np.linspace(0.0, 1.0, m + 1)[:, None], np.linspace(0.0, 1.0, k + 1)[:, None]
-    kite = _coons(s * A, B + s * (P - B), s * B, A + s * (P - A))
-    theta = 0.25 * np.pi * s[:, 0]
-    along = _coons(A + t * (F - A), P + t * (Q - P), A + s * (P - A),
-                   np.column_stack([np.cos(theta), np.sin(theta)]))
-    return [kite, along, along[..., ::-1]]
-
-
-def _end_wall(ring, floor_y, wall_z, width, height, r, n_arc, h, tol):
-    """Quads of the plane end wall in (y, z): nodes (n, 2) with the ring's n_ring first."""
-    w2, y0 = 0.5 * width, r - 0.5 * width
-    points, quads, offset = [ring], [], len(ring)
-    Y, Z = floor_y, wall_z
-    n_r = max(int(np.ceil(r / h - 1e-9)), n_arc // 2 + 1) if r > 0 else 0
-    if r > 0:
-        Y = np.concatenate([np.linspace(-w2, y0, n_r + 1)[:-1], floor_y,
-                            np.linspace(-y0, w2, n_r + 1)[1:]])
-        Z = np.concatenate([np.linspace(0.0, r, n_r + 1)[:-1], wall_z,
-                            np.linspace(height - r, height, n_r + 1)[1:]])
-    grid = np.stack(np.meshgrid(Y, Z, indexing="ij"), axis=-1)
-    cells = _block_quads(len(Y) - 1, len(Z) - 1, offset)
-    yc = 0.5 * (Y[1:] + Y[:-1])[:, None]
-    zc = 0.5 * (Z[1:] + Z[:-1])[None, :]
-    corner = (np.abs(yc) > -y0 + tol) & ((zc < r - tol) | (zc > height - r + tol))
-    points.append(grid.reshape(-1, 2))
-    quads.append(cells[~corner.ravel()])
-    offset += grid.shape[0] * grid.shape[1]
-    if r > 0:
-        frames = [((-y0, r), (0, -1), (1, 0)), ((-y0, height - r), (1, 0), (0, 1)),
-                  ((y0, height - r), (0, 1), (-1, 0)), ((y0, r), (-1, 0), (0, -1))]
-        blocks = _quarter_disc(n_r, n_arc // 2)
-        for centre, e1, e2 in frames:
-            for b in blocks:
-                local = b.reshape(-1, 2)
-                points.append(np.asarray(centre) + r * (local[:, :1] * e1 + local[:, 1:] * e2))
-                quads.append(_block_quads(b.shape[0] - 1, b.shape[1] - 1, offset))
-                offset += len(local)
-    points, quads = np.concatenate(points), np.concatenate(quads)
-    inverse, first = merge_coincident(points, tol)
-    n_ring = len(ring)
-    if not np.array_equal(inverse[:n_ring], np.arange(n_ring)):
-        raise RuntimeError("end wall: two ring points merged (element size too small?)")
-    nodes, quads = points[first], inverse[quads]
-    p = nodes[quads]
-    d1, d2 = p[:, 2] - p[:, 0], p[:, 3] - p[:, 1]
-    flip = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0] < 0  # make all counter-clockwise in (y, z)
-    quads[flip] = quads[flip][:, ::-1]
-    used = np.zeros(len(nodes), bool)
-    used[quads.ravel()] = True
-    if not used[:n_ring].all():
-        raise RuntimeError("end wall does not reach every ring point")
-    new = np.cumsum(used) - 1
-    return nodes[used], new[quads]
-
-
 # --- the generator --------------------------------------------------------------------------
 
 def extruded_carbody(length, width, height, corner_radius=0.0, element_size=0.25,
@@ -375,7 +279,8 @@ def extruded_carbody(length, width, height, corner_radius=0.0, element_size=0.25
     quads, quad_groups = quads[keep.ravel()], np.tile(group, n_x)[keep.ravel()]
     beams, beam_groups = beams[keep_beam.ravel()], np.tile(group, len(stations))[keep_beam.ravel()]
     if end_walls:
-        wall_nodes, wall_quads = _end_wall(ring, floor_y, wall_z, width, height, r, n_arc, h, tol)
+        wall_nodes, wall_quads = end_wall_quads(ring, floor_y, wall_z, width, height, r, n_arc,
+                                                h, tol)
         inner = wall_nodes[n_ring:]
         parts, faces = [nodes], [quads]
         for station, sign in ((0, -1.0), (n_x, 1.0)):
@@ -400,7 +305,7 @@ def wang2022_default(element_size=0.25):
     """Keyword arguments of :func:`extruded_carbody` for the default (Wang et al. 2022) body.
 
     The body of Wang et al. 2022: L = 24.5 m, section 3.1 m x 3.5 m (as in
-    studies/defaults/wang2022_beam.yaml). The paper gives no drawing; the rest is a plausible
+    studies/config/defaults/wang2022_beam.yaml). The paper gives no drawing; the rest is a plausible
     intercity car of ours: 0.4 m corner radius, end walls, 12 windows 1.2 m x 0.85 m per side
     (sill 0.95 m, 1.6 m pitch, centred), two 1.3 m x 2.0 m doors per side centred 1.6 m from
     each end (0.6 m of wall between door and first window). Geometry only, no sections.

@@ -29,8 +29,8 @@ import yaml
 from . import __version__
 from .config import config_to_dict, load_config
 from .errors import ConfigError, UserError
-from .io import write_json_atomic
-from .modes import format_modes_table, modal_analysis, modes_summary
+from .files import write_json_atomic
+from .models.modes import format_modes_table, modal_analysis, modes_summary
 
 __all__ = ["UserError", "main"]
 
@@ -67,7 +67,7 @@ def _reproduce(args):
     from .papers import format_reproduction, khadanga, wang2022
 
     if args.paper == "wang2022" and args.tune:
-        from .executor import executor
+        from .analyses.executor import executor
 
         kind = "dask" if args.scheduler else "local"
         with executor(kind, args.scheduler, args.workers) as ex:
@@ -82,8 +82,8 @@ def _reproduce(args):
 
 
 def _export_inp(args):
-    from .export_inp import write_inp
-    from .model import build_model
+    from .models.carbody import build_model
+    from .report.inp_deck import write_inp
 
     config = _shell_config(args.config, "export-inp")
     model = build_model(config)
@@ -97,7 +97,7 @@ def _export_inp(args):
 
 
 def _compare_beam(args):
-    from .equivalent_beam import equivalent_beam_comparison, format_comparison
+    from .analyses.equivalent_beam import equivalent_beam_comparison, format_comparison
 
     comparison = equivalent_beam_comparison(_shell_config(args.config, "compare-beam",
                                                           ("shell",)))
@@ -107,7 +107,7 @@ def _compare_beam(args):
 def _reduce(args):
     from reduction.export import write_reduced
 
-    from .reduce import format_reduction_table, reduce_config
+    from .models.reduced_body import format_reduction_table, reduce_config
 
     config = load_config(args.config)
     if args.residual_modes is not None:
@@ -132,14 +132,15 @@ def _with_reduction(config, **changes):
 
 
 def _ride(args):
-    from .ride_summary import comfort_summary, format_comfort
+    from .analyses.ride_summary import comfort_summary, format_comfort
 
     summary = comfort_summary(load_config(args.config))
     _report(format_comfort(summary), summary, args.json)
 
 
 def _convergence(args):
-    from .convergence import convergence_study, format_convergence, write_convergence
+    from .analyses.convergence import convergence_study, format_convergence
+    from .report.convergence import write_convergence
 
     config = load_config(args.config)
     if args.n_modes is not None:
@@ -161,19 +162,19 @@ def _run(args):
 
 
 def _sweep(args):
-    from .sweep import sweep_command
+    from .analyses.sweep import sweep_command
 
     sweep_command(args)
 
 
 def _tune(args):
-    from .tune import tune_command
+    from .analyses.tuning import tune_command
 
     tune_command(args)
 
 
 def _view(args):
-    from .viewer import view_command  # meshcat is imported by the viewer modules only
+    from .viewer.scene import view_command  # meshcat is imported by the viewer modules only
 
     view_command(args)
 
@@ -194,28 +195,18 @@ def _parser():
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
+    _body_commands(commands)
+    _vehicle_commands(commands)
+    _paper_commands(commands)
+    return parser
+
+
+def _body_commands(commands):
+    """The carbody alone: modes, deck, equivalent beam, reduction, viewer, configuration."""
     modes = commands.add_parser("modes", help="free-free modes of the carbody")
     modes.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")
     modes.add_argument("--json", metavar="OUT", help="also write the modes as JSON to OUT")
     modes.set_defaults(run=_modes)
-
-    reproduce = commands.add_parser("reproduce", help="reproduce a paper's tables")
-    reproduce.add_argument("paper", choices=["wang2022", "khadanga"])
-    reproduce.add_argument("--convention", choices=["physical", "paper"], default="physical",
-                           help="spectral convention (docs/papers.md); default physical")
-    reproduce.add_argument("--form", choices=["paper", "correct"], default="paper",
-                           help="wang2022: LQR without (as printed) or with the cross term")
-    reproduce.add_argument("--no-time-domain", action="store_true",
-                           help="skip the time-domain realisability check")
-    reproduce.add_argument("--tune", action="store_true",
-                           help="wang2022: tune the LQR weights by particle swarm (~10 min)")
-    reproduce.add_argument("--seed", type=int, default=0, help="seed of the particle swarm")
-    reproduce.add_argument("--workers", type=int, default=2,
-                           help="--tune: local processes evaluating the swarm (default 2)")
-    reproduce.add_argument("--scheduler", metavar="ADDRESS",
-                           help="--tune: evaluate the swarm on a Dask cluster (tcp://host:8786)")
-    reproduce.add_argument("--json", metavar="OUT", help="also write the results as JSON")
-    reproduce.set_defaults(run=_reproduce)
 
     export = commands.add_parser("export-inp", help="write a CalculiX/Abaqus input deck")
     export.add_argument("config", help="YAML file with carbody.model: shell")
@@ -239,6 +230,22 @@ def _parser():
     residual.add_argument("--no-residual-modes", dest="residual_modes", action="store_false")
     reduce.set_defaults(run=_reduce)
 
+    view = commands.add_parser("view", help="animated mode shapes in the browser (meshcat)")
+    view.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")
+    view.add_argument("--mode", type=int, nargs="+", action="extend", metavar="N",
+                      help="elastic mode number(s), 1-based (default: the first bending)")
+    view.add_argument("--scale", type=float, help="peak displacement of the drawing, m")
+    view.add_argument("--html", metavar="OUT", help="write one self-contained HTML file")
+    view.add_argument("--port", type=int, help="port of the live server (127.0.0.1 only)")
+    view.set_defaults(run=_view)
+
+    config = commands.add_parser("config", help="print the configuration with all defaults")
+    config.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")
+    config.set_defaults(run=_config)
+
+
+def _vehicle_commands(commands):
+    """The vehicle on the track: ride, convergence, the main job, sweeps, tuning."""
     ride = commands.add_parser("ride", help="ride comfort of the configured vehicle")
     ride.add_argument("config", nargs="?", help="YAML file (default: the built-in vehicle)")
     ride.add_argument("--json", metavar="OUT", help="also write the results as JSON")
@@ -286,19 +293,26 @@ def _parser():
     tune.add_argument("--json", metavar="OUT", required=True, help="the designs as JSON")
     tune.set_defaults(run=_tune)
 
-    view = commands.add_parser("view", help="animated mode shapes in the browser (meshcat)")
-    view.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")
-    view.add_argument("--mode", type=int, nargs="+", action="extend", metavar="N",
-                      help="elastic mode number(s), 1-based (default: the first bending)")
-    view.add_argument("--scale", type=float, help="peak displacement of the drawing, m")
-    view.add_argument("--html", metavar="OUT", help="write one self-contained HTML file")
-    view.add_argument("--port", type=int, help="port of the live server (127.0.0.1 only)")
-    view.set_defaults(run=_view)
 
-    config = commands.add_parser("config", help="print the configuration with all defaults")
-    config.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")
-    config.set_defaults(run=_config)
-    return parser
+def _paper_commands(commands):
+    """The papers' reproductions."""
+    reproduce = commands.add_parser("reproduce", help="reproduce a paper's tables")
+    reproduce.add_argument("paper", choices=["wang2022", "khadanga"])
+    reproduce.add_argument("--convention", choices=["physical", "paper"], default="physical",
+                           help="spectral convention (docs/papers.md); default physical")
+    reproduce.add_argument("--form", choices=["paper", "correct"], default="paper",
+                           help="wang2022: LQR without (as printed) or with the cross term")
+    reproduce.add_argument("--no-time-domain", action="store_true",
+                           help="skip the time-domain realisability check")
+    reproduce.add_argument("--tune", action="store_true",
+                           help="wang2022: tune the LQR weights by particle swarm (~10 min)")
+    reproduce.add_argument("--seed", type=int, default=0, help="seed of the particle swarm")
+    reproduce.add_argument("--workers", type=int, default=2,
+                           help="--tune: local processes evaluating the swarm (default 2)")
+    reproduce.add_argument("--scheduler", metavar="ADDRESS",
+                           help="--tune: evaluate the swarm on a Dask cluster (tcp://host:8786)")
+    reproduce.add_argument("--json", metavar="OUT", help="also write the results as JSON")
+    reproduce.set_defaults(run=_reproduce)
 
 
 def main(argv=None):

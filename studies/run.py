@@ -2,30 +2,81 @@
 
 FE model -> free-free modes (table, labels, the equivalent beam beside a shell body) ->
 reduction to the attachment points (exchange file) -> the device designs for this body
-(studies.tune: PT and PIB tuned, SAT and SAIB's LQR weights tuned per speed; or the papers'
-with ``designs="paper"``) -> the coupled vehicle with each device variant of studies.devices
-(PT, PIB, SAT, SAIB, LQG) over the configured speeds, the semi-active ones also with their
-realisable force in the time domain -> comfort tables and the ranking by the realisable
-numbers -> mode-count and mesh convergence -> the report folder (studies.report): report.md,
-CSV files, PNG figures, the HTML mode viewer and the config used. Without CONFIG the
-built-in shell vehicle of Wang et al. 2022 (studies/defaults/wang2022_shell.yaml) runs.
+(studies.analyses.tuning: PT and PIB tuned, SAT and SAIB's LQR weights tuned per speed; or the
+papers' with ``designs="paper"``) -> the coupled vehicle with each device variant of
+studies.analyses.device_variants (PT, PIB, SAT, SAIB, LQG) over the configured speeds, the
+semi-active ones also with their realisable force in the time domain -> comfort tables and the
+ranking by the realisable
+numbers -> mode-count and mesh convergence -> the report folder (studies.report.run_report):
+report.md, CSV files, PNG figures, the HTML mode viewer and the config used. Without CONFIG the
+built-in shell vehicle of Wang et al. 2022 (studies/config/defaults/wang2022_shell.yaml) runs.
 """
 
+import dataclasses
 import logging
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
+from .analyses.convergence import convergence_study
+from .analyses.device_variants import DEVICES, device_ride
 from .config import ConfigError, builtin_config, config_to_dict, load_config
-from .convergence import convergence_study
-from .devices import DEVICES, device_ride
-from .modes import modal_analysis, modes_summary
-from .reduce import reduce_config, solve_config, with_fe_carbody
+from .models.modes import modal_analysis, modes_summary
+from .models.reduced_body import reduce_config, solve_config, with_fe_carbody
 
-__all__ = ["DEFAULT_RUN_CONFIG", "DESIGNS", "run_designs", "run_study", "run_command"]
+__all__ = ["DEFAULT_RUN_CONFIG", "DESIGNS", "RunResult", "run_designs", "run_study",
+           "run_command"]
 
 DEFAULT_RUN_CONFIG = "wang2022_shell"
 DESIGNS = ("tuned", "paper")
 log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """What ``carbody run`` computed and wrote.
+
+    Attributes
+    ----------
+    config : studies.config.Config
+        As run (``vehicle.carbody.modes: fe``).
+    out : pathlib.Path
+        The report folder.
+    analysis : studies.models.modes.ModalAnalysis
+    modes : dict
+        :func:`studies.models.modes.modes_summary` of ``analysis``.
+    comparison : dict or None
+        The equivalent beam beside a shell body (studies.analyses.equivalent_beam).
+    reduced : reduction.export.ReducedBody
+    designs : dict
+        :func:`run_designs`.
+    devices : dict of str to studies.analyses.device_variants.DeviceRide
+        Per variant, in the order run.
+    convergence : dict
+        :func:`studies.analyses.convergence.convergence_study`.
+    seconds : dict of str to float
+        Each step's time and the ``total``, s.
+    files : tuple of pathlib.Path
+        The files written, report.md last.
+    """
+
+    config: object
+    out: Path
+    analysis: object
+    modes: dict
+    comparison: dict | None
+    reduced: object
+    designs: dict
+    devices: dict
+    convergence: dict
+    seconds: dict
+    files: tuple = ()
+
+    def to_json(self):
+        """``results.json`` of the report folder: modes, comparison, designs, devices, times."""
+        return {"modes": self.modes, "comparison": self.comparison, "designs": self.designs,
+                "devices": {name: ride.to_json() for name, ride in self.devices.items()},
+                "convergence": self.convergence, "seconds": self.seconds}
 
 
 class _Steps:
@@ -66,23 +117,23 @@ def run_designs(config, devices, reduced=None, designs="tuned"):
     ----------
     config : studies.config.Config
     devices : sequence of str
-        The run's variants; those of ``studies.tuning_config.TUNABLE`` but the LQG get a
+        The run's variants; those of ``studies.config.tuning.TUNABLE`` but the LQG get a
         design (the LQG keeps Khadanga and Lee's weights in the run and rides on the PIB's
         design: tuning it costs minutes on an FE body; ``carbody tune --device LQG`` does).
     reduced : reduction.export.ReducedBody, optional
     designs : {"tuned", "paper"}
-        ``tuned``: :func:`studies.tune.tune_study` for the config's ``tuning.objective`` (PT,
-        PIB over the tuning speeds; SAT, SAIB per speed of ``track.speeds_kmh`` on the tuned
-        PT, PIB); ``paper``: :func:`studies.tune.paper_designs`.
+        ``tuned``: :func:`studies.analyses.tuning.tune_study` for the config's ``tuning.objective``
+        (PT, PIB over the tuning speeds; SAT, SAIB per speed of ``track.speeds_kmh`` on the tuned
+        PT, PIB); ``paper``: :func:`studies.analyses.tuning.paper_designs`.
 
     Returns
     -------
     dict
         ``designs`` (the choice), ``objective`` and ``devices`` (name -> design, as
-        :func:`studies.tune.tune_study`).
+        :func:`studies.analyses.tuning.tune_study`).
     """
-    from .tune import paper_designs, tune_study
-    from .tuning_config import TUNABLE
+    from .analyses.tuning import paper_designs, tune_study
+    from .config.tuning import TUNABLE
 
     if designs not in DESIGNS:
         raise ConfigError(f"--designs: must be one of {', '.join(DESIGNS)}, got {designs!r}")
@@ -109,8 +160,8 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True, designs="tuned"):
     out_dir : str or Path
         Created if missing; files in it are replaced atomically.
     devices : sequence of str
-        Variants of studies.devices; without an underframe device in the config only
-        ``configured`` and ``LQG`` run.
+        Variants of studies.analyses.device_variants; without an underframe device in the config
+        only ``configured`` and ``LQG`` run.
     mesh : bool
         Include the mesh-convergence study (three solves).
     designs : {"tuned", "paper"}
@@ -118,11 +169,9 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True, designs="tuned"):
 
     Returns
     -------
-    dict
-        The results (``modes``, ``comparison``, ``designs``, ``devices``, ``convergence``,
-        ``seconds``) and ``files`` (the paths written).
+    RunResult
     """
-    from .report import write_report
+    from .report.run_report import write_report
 
     out = Path(out_dir)
     try:
@@ -139,40 +188,39 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True, designs="tuned"):
     steps = _Steps(["FE modes", "equivalent beam", "reduction", "designs", *devices,
                     "convergence", "report"])
     start = time.perf_counter()
-    results = {"config": config, "out": out}
     with steps("FE modes"):
         analysis = modal_analysis(solve_config(config))
-        results["analysis"] = analysis
-        results["modes"] = modes_summary(analysis)
+        modes = modes_summary(analysis)
     with steps("equivalent beam"):
-        results["comparison"] = None
+        comparison = None
         if config.carbody.model == "shell":
-            from .equivalent_beam import equivalent_beam_comparison
+            from .analyses.equivalent_beam import equivalent_beam_comparison
 
-            results["comparison"] = equivalent_beam_comparison(config, analysis)
+            comparison = equivalent_beam_comparison(config, analysis)
     with steps("reduction"):
         body, _ = reduce_config(config, analysis=analysis)
-        results["reduced"] = body
     with steps("designs"):
-        results["designs"] = run_designs(config, devices, body, designs)
-    results["devices"] = {}
+        made = run_designs(config, devices, body, designs)
+    rides = {}
     for name in devices:
         with steps(name):
-            results["devices"][name] = device_ride(
-                config, name, reduced=body, spectra=True, realise=True,
-                design=_design(results["designs"], name))
+            rides[name] = device_ride(config, name, reduced=body, spectra=True, realise=True,
+                                      design=_design(made, name))
     with steps("convergence"):
-        results["convergence"] = convergence_study(config, mesh=mesh, analysis=analysis)
+        convergence = convergence_study(config, mesh=mesh, analysis=analysis)
+    results = RunResult(config=config, out=out, analysis=analysis,
+                        modes=modes, comparison=comparison, reduced=body,
+                        designs=made, devices=rides, convergence=convergence, seconds={})
     with steps("report"):
-        results["seconds"] = dict(steps.seconds, total=time.perf_counter() - start)
-        results["files"] = write_report(results, out, config_to_dict(config))
-    results["seconds"]["total"] = time.perf_counter() - start
-    return results
+        results.seconds.update(steps.seconds, total=time.perf_counter() - start)
+        files = write_report(results, out, config_to_dict(config))
+    results.seconds["total"] = time.perf_counter() - start
+    return dataclasses.replace(results, files=tuple(files))
 
 
 def run_command(args):
     """``carbody run``: the report folder and a short summary on stdout."""
-    from .report import summary_lines
+    from .report.run_report import summary_lines
 
     config = load_config(args.config) if args.config else builtin_config(DEFAULT_RUN_CONFIG)
     results = run_study(config, args.out, designs=args.designs)

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-import studies.cache as cache
-from studies.cache import cached_modal_analysis, cached_reduced_body, modes_key, reduced_key
+import studies.models.cache as cache
+from studies.analyses.device_variants import device_ride
 from studies.config import parse_config
-from studies.devices import device_ride
-from studies.modes import modal_analysis
-from studies.reduce import reduce_config
+from studies.models.cache import cached_modal_analysis, cached_reduced_body, modes_key, reduced_key
+from studies.models.modes import modal_analysis
+from studies.models.reduced_body import reduce_config
 
 BEAM = {
     "carbody": {"beam": {"elements": 30}, "reduction": {"n_modes": 6}},
@@ -151,7 +151,7 @@ def test_corrupt_reduced_entry_is_recomputed(tmp_path, caplog):
 
 
 def test_dof_mismatch_is_recomputed(tmp_path, solves, monkeypatch, caplog):
-    from studies.model import build_model
+    from studies.models.carbody import build_model
 
     config = parse_config(BEAM)
     cached_modal_analysis(config, tmp_path)

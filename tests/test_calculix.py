@@ -43,8 +43,9 @@ from fem.eigen import free_free_modes
 from fem.plate_meshes import rectangle_quads
 from fem.properties import plate_section
 from fem.shell import shell_model
-from fem.shell_carbody import ShellMesh, extruded_carbody
-from studies.export_inp import read_ccx_frequencies, write_inp
+from fem.shell_carbody import extruded_carbody
+from fem.shell_mesh import ShellMesh
+from studies.report.inp_deck import read_ccx_frequencies, write_inp
 
 needs_ccx = pytest.mark.skipif(
     shutil.which("ccx") is None,

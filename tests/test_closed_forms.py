@@ -95,8 +95,8 @@ def test_two_hundred_roots_without_overflow():
 
 def test_khadanga_first_bending_frequency_is_8_5024_hz():
     freq_hz = euler_bernoulli_frequencies(1, SEED_LENGTH, SEED_EI, SEED_M)[0] / (2 * np.pi)
-    # 8.5024 Hz is quoted to 4 decimals (studies/defaults/khadanga_beam.yaml): half a unit in the
-    # last place.
+    # 8.5024 Hz is quoted to 4 decimals (studies/config/defaults/khadanga_beam.yaml): half a unit in
+    # the last place.
     assert abs(freq_hz - 8.5024) < 5e-5, freq_hz
 
 

@@ -11,18 +11,20 @@ import yaml
 from studies.config import (
     BUILTIN_BODIES,
     DEFAULT_CONFIG_PATH,
-    PROPERTY_KEYS,
-    BeamConfig,
-    CarbodyConfig,
     Config,
     ConfigError,
-    PointMass,
-    SectionStation,
     builtin_config,
     config_to_dict,
     default_config,
     load_config,
     parse_config,
+)
+from studies.config.carbody import (
+    PROPERTY_KEYS,
+    BeamConfig,
+    CarbodyConfig,
+    PointMass,
+    SectionStation,
 )
 
 
@@ -511,7 +513,7 @@ def test_yaml_examples_in_the_docs_are_valid():
 
 def test_docs_list_every_key():
     text = DOC.read_text(encoding="utf-8")
-    from studies.reduction_config import (
+    from studies.config.reduction import (
         DampingBandConfig,
         DampingConfig,
         PointConfig,

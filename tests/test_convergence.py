@@ -13,11 +13,11 @@ import pytest
 
 from reduction.basis import modal_damping
 from reduction.reduce import reduce_body, residual_basis
+from studies.analyses.convergence import converged_count, convergence_study
 from studies.cli import main
 from studies.config import parse_config
-from studies.convergence import converged_count, convergence_study
-from studies.modes import modal_analysis
-from studies.reduce import attachment_points
+from studies.models.modes import modal_analysis
+from studies.models.reduced_body import attachment_points
 
 SMALL = {
     "carbody": {"beam": {"elements": 40}, "reduction": {"n_modes": 8}},
@@ -138,7 +138,7 @@ def test_cli_refuses_a_bad_tolerance(capsys):
 
 
 def test_shell_mesh_study_refines_from_the_configured_size():
-    from studies.convergence import mesh_convergence
+    from studies.analyses.convergence import mesh_convergence
 
     config = parse_config({"carbody": {"model": "shell", "length": 8.0, "shell": {
         "width": 2.0, "height": 2.0, "element_size": 0.5, "end_walls": True}},

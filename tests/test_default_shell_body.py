@@ -15,7 +15,7 @@ import dataclasses
 import pytest
 
 from studies.config import builtin_config
-from studies.modes import modal_analysis
+from studies.models.modes import modal_analysis
 
 KINDS = ("1st vertical bending", "1st lateral bending", "1st torsion", "1st racking")
 

@@ -17,7 +17,7 @@ from coupling.device_tuning import (
 )
 from coupling.parameters import Device
 from coupling.pseudo_excitation import frequency_response, pseudo_excitation_psd
-from coupling.spectral import rms_from_psd
+from coupling.spectral import frequency_grid, rms_from_psd, track_input_psd
 from coupling.state_space import (
     acceleration,
     device_acceleration,
@@ -27,7 +27,6 @@ from coupling.state_space import (
 )
 from coupling.track import german_spectrum
 from coupling.vehicle import vehicle_matrices
-from studies.ride import frequency_grid, track_input_psd
 
 SIX_MODES_HZ = (12.3, 17.0, 24.0, 31.0, 39.0, 48.0)
 SPEEDS = np.array([200.0, 275.0, 350.0]) / 3.6  # m/s
@@ -133,7 +132,7 @@ def ride_case():
 def _direct_pem(vehicle, outputs, omega, psds, device, convention):
     """(n_s, n_y) RMS and Sperling indices by PEM on the directly assembled vehicle."""
     system = vehicle_state_space(vehicle_matrices(replace(vehicle, devices=(device,))), outputs)
-    # studies.ride's Sperling options in each convention
+    # studies.analyses.ride's Sperling options in each convention
     options = ({} if convention == "physical" else
                {"convention": "paper", "method": "lines", "low_frequency": "exclude"})
     rms, sperling = [], []

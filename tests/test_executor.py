@@ -11,9 +11,9 @@ from test_swarm import LOWER, UPPER, shifted_sphere
 from test_sweep import FE, config_of, same
 
 from coupling.swarm import particle_swarm
+from studies.analyses.executor import executor
+from studies.analyses.sweep import sweep
 from studies.config import ConfigError
-from studies.executor import executor
-from studies.sweep import sweep
 
 ITEMS = [0.0, 1.0, 2.0, 9.0, 16.0]
 

@@ -13,8 +13,8 @@ import yaml
 from fem.closed_forms import euler_bernoulli_frequencies
 from fem.timoshenko_closed_forms import timoshenko_frequencies
 from studies.config import BUILTIN_BODIES, builtin_config
-from studies.model import beam_section
-from studies.modes import modal_analysis
+from studies.models.carbody import beam_section
+from studies.models.modes import modal_analysis
 
 GOLDEN = yaml.safe_load((Path(__file__).parent / "golden" / "frequencies.yaml").read_text())
 

@@ -9,11 +9,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from coupling.ride import ride_study
 from coupling.state_space import StateSpace, with_state_feedback
 from coupling.track import fra_spectrum
 from coupling.track_model import augment_with_track, stationary_rms, track_model
 from coupling.vehicle import vehicle_matrices
 from studies.config import builtin_config
+from studies.models.vehicle import build_vehicle
 from studies.papers import (
     KHADANGA,
     KHADANGA_FORCE_WEIGHT,
@@ -23,8 +25,6 @@ from studies.papers import (
     khadanga_lqg,
     khadanga_plant,
 )
-from studies.ride import ride_study
-from studies.vehicle_model import build_vehicle
 
 DESIGN = fra_spectrum(6, Omega_r=0.0206)  # the design spectrum of studies.papers.khadanga
 PRINTED = np.array(KHADANGA["passive"])
@@ -116,7 +116,7 @@ def test_table3_does_not_reproduce_with_the_physical_evaluation():
 )
 def test_table1_labels_read_literally_do_not_reproduce_table3(bogies, at_least):
     # Against the 0.05 % spread of the reading of eqs. (8)-(15) (K_s, C_s secondary), which is
-    # what studies/defaults/khadanga.yaml uses.
+    # what studies/config/defaults/khadanga.yaml uses.
     config = builtin_config("khadanga")
     vc = config.vehicle
     swapped = replace(config, vehicle=replace(vc, bogies=replace(vc.bogies, **bogies)))

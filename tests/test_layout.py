@@ -1,10 +1,12 @@
 """The import graph of the package: no cycles, the layers only look down, one home per library.
 
 Read from the source with ``ast`` (every ``import``, also those inside functions): a module
-imports only from its own layer or those below, fem <- reduction <- coupling <- studies; no
-chain of imports returns to where it started; meshcat is imported only by the viewer modules
-of studies, and YAML only in studies and the reduced body's exchange file (reduction/export.py);
-no module imports another's private (``_``-prefixed) names: what is shared is public.
+imports only from its own layer or those below, fem <- reduction <- coupling <- studies, and
+inside studies its folders look down the same way, config <- models <- papers <- analyses <-
+viewer <- report <- the main job and the command line; no chain of imports returns to where it
+started; meshcat is imported only by studies.viewer, and YAML only in studies and the reduced
+body's exchange file (reduction/export.py); no module imports another's private (``_``-prefixed)
+names: what is shared is public.
 """
 
 import ast
@@ -14,6 +16,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 LAYERS = ("fem", "reduction", "coupling", "studies")
+# inside studies, lowest first: what every part may use, then the folders, then the top
+STUDIES_LAYERS = (("studies", "studies.errors", "studies.files"), ("studies.config",),
+                  ("studies.models",), ("studies.papers",), ("studies.analyses",),
+                  ("studies.viewer",), ("studies.report",), ("studies.run",),
+                  ("studies.cli", "studies.__main__"))
 
 
 def _modules():
@@ -98,8 +105,25 @@ def test_a_layer_imports_only_from_itself_and_below():
     assert upward == []
 
 
+def _studies_layer(name):
+    if name == "studies":
+        return 0
+    for level, members in enumerate(STUDIES_LAYERS):
+        if any(name == m or name.startswith(m + ".") for m in members if m != "studies"):
+            return level
+    raise AssertionError(f"{name} is in no layer of studies")
+
+
+def test_the_folders_of_studies_import_only_from_themselves_and_below():
+    names = [n for n in MODULES if n.startswith("studies")]
+    assert {_studies_layer(n) for n in names} == set(range(len(STUDIES_LAYERS)))
+    upward = [(a, b) for a in names for b in GRAPH[a] if b.startswith("studies")
+              and _studies_layer(b) > _studies_layer(a)]
+    assert upward == []
+
+
 @pytest.mark.parametrize(("library", "allowed"), [
-    ("meshcat", lambda name: name.startswith("studies.viewer")),
+    ("meshcat", lambda name: name.startswith("studies.viewer.")),
     ("yaml", lambda name: name.startswith("studies") or name == "reduction.export"),
 ])
 def test_a_library_has_one_home(library, allowed):

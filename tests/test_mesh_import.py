@@ -13,7 +13,8 @@ import trimesh
 from numpy.testing import assert_array_equal
 
 from fem.mesh_import import read_surface_mesh
-from fem.shell_carbody import check_conforming, extruded_carbody, mesh_area
+from fem.shell_carbody import extruded_carbody
+from fem.shell_mesh import check_conforming, mesh_area
 
 VERTICES = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [2, 0, 0.5], [2, 1, 0.5]],
                     float)

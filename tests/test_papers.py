@@ -7,13 +7,14 @@ import numpy as np
 import pytest
 
 from coupling.control import ControlError
+from coupling.device_lqr import lqr_device_design, lqr_device_plant
 from coupling.parameters import Device
 from coupling.state_space import acceleration, vehicle_state_space
 from coupling.vehicle import vehicle_matrices
 from studies.cli import main
 from studies.config import builtin_config
-from studies.papers import PT_DEVICE, WANG2022, lqr_device_design, lqr_device_plant, wang2022
-from studies.vehicle_model import build_vehicle
+from studies.models.vehicle import build_vehicle
+from studies.papers import PT_DEVICE, WANG2022, wang2022
 
 
 @pytest.fixture(scope="module")
@@ -197,7 +198,8 @@ def test_bogie_pitch_and_antisymmetric_modes_are_uncontrollable_from_a_mid_body_
     # secondary suspension joins the bogie at its centre) nor, for this symmetric vehicle, any
     # antisymmetric mode. Bogie pitch, closed form: I_t th'' + 2 c_p l_w^2 th' + 2 k_p l_w^2 th
     # = 0, so lambda = -a/2 +/- j sqrt(b - a^2/4), a = 2 c_p l_w^2 / I_t, b = 2 k_p l_w^2 / I_t.
-    from studies.papers import lqr_device_plant, modal_controllability
+    from coupling.device_lqr import lqr_device_plant
+    from studies.papers import modal_controllability
 
     matrices = vehicle_matrices(build_vehicle(builtin_config("wang2022")))
     plant = lqr_device_plant(matrices)

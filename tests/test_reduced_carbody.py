@@ -13,6 +13,7 @@ import pytest
 
 from coupling.parameters import Bogie, Device, Suspension, Vehicle, beam_modal_carbody
 from coupling.reduced_carbody import reduced_modal_carbody
+from coupling.ride import ride_study
 from coupling.state_space import (
     acceleration,
     device_stroke,
@@ -27,8 +28,7 @@ from reduction.basis import modal_damping, select_modes
 from reduction.export import ReducedBody, read_reduced, write_reduced
 from reduction.reduce import floor_line_points, reduce_body
 from studies.config import parse_config
-from studies.modes import modal_analysis
-from studies.ride import ride_study
+from studies.models.modes import modal_analysis
 
 L, MASS = 24.5, 29000.0
 BOGIE_X = (L / 2 - 8.75, L / 2 + 8.75)

@@ -5,10 +5,11 @@ import pytest
 from numpy.testing import assert_allclose
 from vehicles import PIB, wang2022_vehicle
 
+from coupling.ride import ride_study
+from coupling.spectral import frequency_grid
 from coupling.state_space import acceleration, vehicle_state_space
 from coupling.track import track_spectrum
 from coupling.vehicle import vehicle_matrices
-from studies.ride import frequency_grid, ride_study
 
 TWO_PI = 2.0 * np.pi
 

@@ -1,7 +1,7 @@
 """``carbody run``: the report folder on a small beam vehicle and on the built-in default.
 
 The numbers inside come from studies tested elsewhere against their references (devices:
-tests/test_devices.py; convergence: tests/test_convergence.py); here the report must hold
+tests/test_device_variants.py; convergence: tests/test_convergence.py); here the report must hold
 them unchanged, every file must be complete, and the default run must work end to end.
 """
 
@@ -11,9 +11,9 @@ import json
 import numpy as np
 import pytest
 
+from studies.analyses.device_variants import device_ride
 from studies.cli import main
 from studies.config import DEFAULTS_DIR, builtin_config, parse_config
-from studies.devices import device_ride
 from studies.papers import WANG2022
 from studies.run import run_study
 
@@ -61,26 +61,26 @@ def test_every_report_file_is_written_and_complete(small_run):
 
 def test_comfort_csv_holds_the_device_results_unchanged(small_run):
     results, out = small_run
-    config = results["config"]
+    config = results.config
     rows = list(csv.DictReader((out / "comfort.csv").open()))
     assert len(rows) == 5 * 2 * 3  # devices x speeds x points
-    design = results["designs"]["devices"]["PIB"]
-    direct = device_ride(config, "PIB", reduced=results["reduced"], design=design)
+    design = results.designs["devices"]["PIB"]
+    direct = device_ride(config, "PIB", reduced=results.reduced, design=design)
     pib = [r for r in rows if r["device"] == "PIB" and r["point"] == "centre"]
     np.testing.assert_allclose([float(r["rms_mps2"]) for r in pib],
-                               [v[0] for v in direct["rms_mps2"]], rtol=1e-12)
+                               [v[0] for v in direct.rms_mps2], rtol=1e-12)
     # a passive device's realisable values are its linear ones
     assert [r["realisable_rms_mps2"] for r in pib] == [r["rms_mps2"] for r in pib]
     saib = [r for r in rows if r["device"] == "SAIB"]
     assert {r["kind"] for r in saib} == {"semi-active"}
     np.testing.assert_allclose([float(r["realisable_rms_mps2"]) for r in saib],
-                               np.ravel(results["devices"]["SAIB"]["realisable_rms_mps2"]),
+                               np.ravel(results.devices["SAIB"].realisable_rms_mps2),
                                rtol=1e-12)
 
 
 def test_the_run_uses_designs_tuned_for_its_body(small_run):
     results, out = small_run
-    designs = results["designs"]
+    designs = results.designs
     assert designs["designs"] == "tuned" and designs["objective"] == "rms_centre"
     assert set(designs["devices"]) == {"PT", "PIB", "SAT", "SAIB"}
     # the tuned passive devices ride no worse than the papers' on the tuning objective
@@ -100,8 +100,8 @@ def test_the_run_uses_designs_tuned_for_its_body(small_run):
     for line, k in zip(table.splitlines()[2:], range(2), strict=True):
         values = [float(cell.split()[1]) for cell in line.split("|")[2:-1] if cell.strip()]
         assert values == sorted(values)
-        best = min(r.get("realisable_rms_mps2", r["rms_mps2"])[k][0]
-                   for r in results["devices"].values())
+        best = min((r.realisable_rms_mps2 or r.rms_mps2)[k][0]
+                   for r in results.devices.values())
         assert values[0] == pytest.approx(best, abs=5e-5)
     assert "### Semi-active: linear LQR force against the realisable force" in text
     assert "### Active: actuator force and power" in text
@@ -110,13 +110,13 @@ def test_the_run_uses_designs_tuned_for_its_body(small_run):
 def test_the_papers_designs_on_request(tmp_path):
     config = small_vehicle()
     results = run_study(config, tmp_path, mesh=False, designs="paper")
-    designs = results["designs"]["devices"]
+    designs = results.designs["devices"]
     assert designs["PIB"]["parameters"] == designs["PIB"]["paper_parameters"]
-    paper = device_ride(results["config"], "PIB", reduced=results["reduced"])
-    assert results["devices"]["PIB"]["rms_mps2"] == paper["rms_mps2"]
+    paper = device_ride(results.config, "PIB", reduced=results.reduced)
+    assert results.devices["PIB"].rms_mps2 == paper.rms_mps2
     assert designs["SAIB"]["weights"]["350"] == WANG2022["weights"]["SAIB"][-1]
     # the semi-active forces are realised whatever the design
-    assert all(q is not None for q in results["devices"]["SAIB"]["realisation"])
+    assert all(q is not None for q in results.devices["SAIB"].realisation)
     assert "the papers' designs" in (tmp_path / "report.md").read_text()
 
 
@@ -126,10 +126,10 @@ def test_report_states_the_answers(small_run):
     for heading in ("## Conclusions", "## Free-free modes", "## Reduction", "## Ride comfort",
                     "## Mode-count convergence", "## Mesh convergence"):
         assert heading in text, heading
-    conv = results["convergence"]
+    conv = results.convergence
     assert f"**{conv['converged_n_modes']}** elastic modes" in text
     data = json.loads((out / "results.json").read_text())
-    assert data["devices"]["LQG"]["rms_mps2"] == results["devices"]["LQG"]["rms_mps2"]
+    assert data["devices"]["LQG"]["rms_mps2"] == results.devices["LQG"].rms_mps2
     # the LQG's cost weighs the centre and the pitch acceleration (pitch shows over the
     # bogies): the mean over the three points must fall against the passive PIB vehicle
     lqg = np.mean(data["devices"]["LQG"]["rms_mps2"], axis=1)
@@ -139,7 +139,7 @@ def test_report_states_the_answers(small_run):
 
 def test_convergence_csv_holds_every_count_and_the_report_a_summary(small_run):
     results, out = small_run
-    conv = results["convergence"]
+    conv = results.convergence
     rows = list(csv.DictReader((out / "convergence.csv").open()))
     # counts x speeds x points
     assert len(rows) == len(conv["n_modes"]) * len(conv["speeds_kmh"]) * 3
@@ -181,7 +181,7 @@ def test_a_vehicle_without_a_device_runs_the_suspension_variants(tmp_path):
     config = parse_config({"carbody": {"beam": {"elements": 30}, "reduction": {"n_modes": 4}},
                            "track": {"speeds_kmh": [250]}, "response": {"lines": 300}})
     results = run_study(config, tmp_path, mesh=False)
-    assert list(results["devices"]) == ["configured", "LQG"]
+    assert list(results.devices) == ["configured", "LQG"]
     assert "frequency_convergence.png" not in {p.name for p in tmp_path.iterdir()}
 
 

@@ -10,18 +10,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
-from fem.shell_carbody import (
-    END,
-    GROUP_NAMES,
-    ShellMesh,
-    boundary_edges,
-    check_conforming,
-    extruded_carbody,
-    face_normals,
-    mesh_area,
-    section_ring,
-    wang2022_default,
-)
+from fem.shell_carbody import END, GROUP_NAMES, extruded_carbody, section_ring, wang2022_default
+from fem.shell_mesh import ShellMesh, boundary_edges, check_conforming, face_normals, mesh_area
 
 
 def n_edges(mesh):

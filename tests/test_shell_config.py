@@ -7,7 +7,7 @@ import pytest
 
 from studies.cli import main
 from studies.config import ConfigError, builtin_config, load_config, parse_config
-from studies.model import build_model
+from studies.models.carbody import build_model
 
 SMALL = {"carbody": {"model": "shell", "length": 6.0,
                      "shell": {"width": 1.0, "height": 1.0, "element_size": 0.25,
@@ -164,7 +164,7 @@ def test_ring_frames_stiffen_the_racking_mode():
     # box_frame_section). With the same mode shape the frequency rises by
     # sqrt(1 + EI / (D s)) = 4.34; the frames' own mass (+12 % on the ring) lowers that by
     # about 5 %: measured 4.24. Tolerance 10 % for the mass and the mode-shape change.
-    from studies.modes import modal_analysis
+    from studies.models.modes import modal_analysis
 
     def racking(**shell):
         result = modal_analysis(parse_config(small(end_walls=False, **shell)))
@@ -218,8 +218,8 @@ def test_a_mesh_body_is_as_long_as_its_mesh(tmp_path, capsys):
 
 
 def test_the_vehicle_sits_on_the_mesh_body(tmp_path):
-    from studies.reduce import attachment_points
-    from studies.vehicle_model import build_vehicle
+    from studies.models.reduced_body import attachment_points
+    from studies.models.vehicle import build_vehicle
 
     config = load_config(mesh_body(tmp_path, point_masses=[{"x": 9.0, "mass": 100.0}]))
     # The built-in bogies (centres 8.75 m either side of the middle) do not fit a 10 m body:

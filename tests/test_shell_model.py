@@ -24,9 +24,9 @@ from fem.plate_meshes import rectangle_quads
 from fem.properties import plate_section
 from fem.section_properties import thin_walled_section
 from fem.shell import shell_model
-from fem.shell_carbody import extruded_carbody, mesh_area
+from fem.shell_carbody import extruded_carbody
 from fem.shell_labels import SHELL_KINDS, shell_energy_shares, shell_mode_labels
-from fem.shell_mesh import ShellMesh, split_quads
+from fem.shell_mesh import ShellMesh, mesh_area, split_quads
 from fem.timoshenko_closed_forms import timoshenko_frequencies
 
 E, NU, RHO, T = 70e9, 0.33, 2700.0, 0.02

@@ -4,8 +4,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from coupling.spectral import line_amplitudes, line_widths, rms_from_psd
-from studies.ride import frequency_grid
+from coupling.spectral import frequency_grid, line_amplitudes, line_widths, rms_from_psd
 
 TWO_PI = 2.0 * np.pi
 

@@ -1,7 +1,7 @@
 """``carbody sweep``: points equal direct device_ride calls, FE solved once, resume, errors.
 
-Every number is checked against :func:`studies.devices.device_ride` on the point's own config,
-bit for bit: the sweep only distributes and stores that call.
+Every number is checked against :func:`studies.analyses.device_variants.device_ride` on the point's
+own config, bit for bit: the sweep only distributes and stores that call.
 """
 
 import copy
@@ -16,14 +16,14 @@ from pathlib import Path
 import pytest
 import yaml
 
-import studies.cache as cache
-import studies.sweep as sweep_module
+import studies.analyses.sweep as sweep_module
+import studies.models.cache as cache
+from studies.analyses.device_variants import device_ride
+from studies.analyses.sweep import resolve_path, sweep, sweep_configs
 from studies.cli import main
 from studies.config import ConfigError, parse_config
-from studies.devices import device_ride
-from studies.modes import modal_analysis
-from studies.reduce import reduce_config
-from studies.sweep import resolve_path, sweep, sweep_configs
+from studies.models.modes import modal_analysis
+from studies.models.reduced_body import reduce_config
 
 DEVICE = {"x": 12.25, "mass": 4500.0, "stiffness": 1.6e5, "damping": 8e3, "inertance": 2000.0}
 CLOSED = {
@@ -81,7 +81,7 @@ def test_closed_form_points_are_device_ride_calls(tmp_path):
         assert value_config.vehicle.devices[0].inertance == CLOSED["sweep"]["values"][i]
         for j, device in enumerate(CLOSED["sweep"]["devices"]):
             point = next(points)
-            direct = device_ride(value_config, device)
+            direct = device_ride(value_config, device).to_json()
             assert {k: point[k] for k in direct} == direct  # bit for bit
             assert point["value"] == CLOSED["sweep"]["values"][i]
             assert result["rms_centre_mps2"][i][j] == [row[0] for row in direct["rms_mps2"]]
@@ -100,7 +100,7 @@ def test_fe_carbody_is_solved_once_and_points_match_a_fresh_solve(tmp_path, solv
     for value_config in sweep_configs(config):
         body, _ = reduce_config(value_config)  # solved from scratch, with node shapes
         for device in FE["sweep"]["devices"]:
-            direct = device_ride(value_config, device, reduced=body)
+            direct = device_ride(value_config, device, reduced=body).to_json()
             point = next(points)
             assert {k: point[k] for k in direct} == direct
     again = sweep(config)
@@ -117,7 +117,7 @@ def test_a_carbody_sweep_solves_each_body_once_and_the_cache_serves_the_rerun(tm
     assert result["points"][0] == result["points"][2]
     first = sweep_configs(config)[1]
     assert {k: result["points"][1][k] for k in ("rms_mps2", "sperling")} == {
-        k: device_ride(first, "PIB", reduced=reduce_config(first)[0])[k]
+        k: getattr(device_ride(first, "PIB", reduced=reduce_config(first)[0]), k)
         for k in ("rms_mps2", "sperling")}
     # the point files gone, the FE cache kept: the rerun computes the points, solves nothing
     for path in (tmp_path / "cache" / "sweeps").rglob("*.json"):
@@ -135,7 +135,7 @@ def test_an_int_key_takes_integer_values(tmp_path):
     assert [c.response.lines for c in configs] == [100, 150]
     assert all(isinstance(c.response.lines, int) for c in configs)
     result = sweep(config)
-    assert result["points"][1]["rms_mps2"] == device_ride(configs[1], "PIB")["rms_mps2"]
+    assert result["points"][1]["rms_mps2"] == device_ride(configs[1], "PIB").rms_mps2
 
 
 @pytest.mark.parametrize(("path", "kind"), [
@@ -225,8 +225,8 @@ def slow_point_task(*args):
 
 DRIVER = """
 import sys
-import studies.sweep, test_sweep
-studies.sweep._point_task = test_sweep.slow_point_task
+import studies.analyses.sweep, test_sweep
+studies.analyses.sweep._point_task = test_sweep.slow_point_task
 from studies.cli import main
 sys.exit(main(sys.argv[1:]))
 """
@@ -269,7 +269,7 @@ def test_ctrl_c_keeps_the_finished_points_and_the_rerun_completes(tmp_path, monk
     result = sweep(config, workers=1)
     assert len(calls) == 12 - saved and result["resumed_points"] == saved
     last = sweep_configs(config)[-1]
-    assert result["points"][-1]["rms_mps2"] == device_ride(last, "SAT")["rms_mps2"]
+    assert result["points"][-1]["rms_mps2"] == device_ride(last, "SAT").rms_mps2
     assert same(result, sweep(config_of(data, tmp_path / "reference", workers=1)))
 
 

@@ -3,7 +3,7 @@
 import pytest
 
 from studies.config import ConfigError, builtin_config, parse_config
-from studies.vehicle_model import build_vehicle
+from studies.models.vehicle import build_vehicle
 
 
 def rejects(data, pattern, build=False):

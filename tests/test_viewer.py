@@ -14,21 +14,8 @@ import umsgpack
 
 from studies.cli import UserError, main
 from studies.config import load_config, parse_config
-from studies.modes import modal_analysis
-from studies.viewer import (
-    LiveServer,
-    ModeSet,
-    build_scene,
-    default_mode,
-    load_mode_set,
-    mode_set_from_analysis,
-    mode_set_from_reduced,
-    pack_commands,
-    page_html,
-    select_modes,
-    surface_of,
-)
-from studies.viewer_geometry import (
+from studies.models.modes import modal_analysis
+from studies.viewer.geometry import (
     VIRIDIS,
     beam_box_surface,
     drawn_modes,
@@ -38,6 +25,17 @@ from studies.viewer_geometry import (
     vertex_displacements,
     viridis,
 )
+from studies.viewer.mode_set import (
+    ModeSet,
+    default_mode,
+    load_mode_set,
+    mode_set_from_analysis,
+    mode_set_from_reduced,
+    select_modes,
+)
+from studies.viewer.page import pack_commands, page_html
+from studies.viewer.scene import build_scene, surface_of
+from studies.viewer.server import LiveServer
 
 SMALL_SHELL = {"carbody": {"model": "shell", "length": 6.0, "shell": {
     "width": 2.0, "height": 2.0, "element_size": 0.5, "corner_radius": 0.3,
@@ -197,7 +195,7 @@ def test_packed_commands_decode_to_the_same_scene(beam_modes):
 
 
 def test_static_page_is_self_contained(beam_modes):
-    from studies.viewer_page import _viewer_js_path
+    from studies.viewer.page import _viewer_js_path
 
     _, commands = build_scene(beam_modes)
     page = page_html("t", pack_commands(commands))

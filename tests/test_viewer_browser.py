@@ -55,7 +55,7 @@ def browser():
 def shell(tmp_path_factory):
     """A small shell body's config file and its FE node count."""
     from studies.config import parse_config
-    from studies.model import build_model
+    from studies.models.carbody import build_model
 
     path = tmp_path_factory.mktemp("viewer") / "shell.yaml"
     path.write_text(yaml.safe_dump(SMALL_SHELL))

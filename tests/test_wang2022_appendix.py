@@ -5,17 +5,19 @@ import dataclasses
 import numpy as np
 import pytest
 
+from coupling.device_lqr import lqr_device_plant
 from coupling.parameters import Device
 from coupling.pseudo_excitation import pseudo_excitation_psd
+from coupling.ride import ride_study
+from coupling.spectral import frequency_grid, track_input_psd
 from coupling.state_space import with_state_feedback
 from coupling.track import track_spectrum
 from coupling.vehicle import vehicle_matrices
 from fem.closed_forms import euler_bernoulli_mode_shapes, free_free_roots
 from studies.config import builtin_config
-from studies.papers import PT_DEVICE, SPEEDS, WANG2022, lqr_device_plant, wang2022
-from studies.ride import frequency_grid, ride_study, track_input_psd
-from studies.vehicle_model import build_vehicle
-from studies.wang2022_appendix import (
+from studies.models.vehicle import build_vehicle
+from studies.papers import PT_DEVICE, SPEEDS, WANG2022, wang2022
+from studies.papers.wang2022_appendix import (
     EFFECTIVELY_ZERO,
     MISPRINTS,
     PRINTED_GAIN_350,

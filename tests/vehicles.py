@@ -31,6 +31,7 @@ def saib_loop():
     the force across the device as input; the gain is the paper's Table 2 design (350 km/h);
     ``V`` is the state row of the stroke rate (the actuator's relative velocity).
     """
+    from coupling.device_lqr import lqr_device_gain
     from coupling.state_space import (
         acceleration,
         device_stroke,
@@ -38,7 +39,7 @@ def saib_loop():
         vehicle_state_space,
     )
     from coupling.vehicle import vehicle_matrices
-    from studies.papers import WANG2022, lqr_device_gain
+    from studies.papers import WANG2022
 
     v = wang2022_vehicle(PIB)
     m = vehicle_matrices(v)

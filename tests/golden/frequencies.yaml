@@ -1,4 +1,4 @@
-# Regression values: natural frequencies of the built-in carbodies (studies/defaults/*.yaml).
+# Regression values: natural frequencies of the built-in carbodies (studies/config/defaults/*.yaml).
 # Provenance: computed by this code (see generated_by); the first vertical bending frequency of
 # each Euler-Bernoulli body is also checked against its closed form in tests/test_golden.py, so
 # this file guards the other modes and the exact numerics, not the physics alone.
@@ -7,7 +7,7 @@ generated_by: carbody 0.1.0 at commit 8f8570a, python 3.11.7, 2026-12-16, python
 tolerance_relative: 1.0e-09
 bodies:
   khadanga:
-    config: studies/defaults/khadanga.yaml
+    config: studies/config/defaults/khadanga.yaml
     modes:
     - label: 1st vertical bending
       frequency_hz: 8.502415863800467
@@ -50,7 +50,7 @@ bodies:
     - label: 6th vertical bending
       frequency_hz: 158.46726398016733
   khadanga_beam:
-    config: studies/defaults/khadanga_beam.yaml
+    config: studies/config/defaults/khadanga_beam.yaml
     modes:
     - label: 1st vertical bending
       frequency_hz: 8.502415863800467
@@ -93,7 +93,7 @@ bodies:
     - label: 6th vertical bending
       frequency_hz: 158.46726398016733
   khadanga_timoshenko:
-    config: studies/defaults/khadanga_timoshenko.yaml
+    config: studies/config/defaults/khadanga_timoshenko.yaml
     modes:
     - label: 1st vertical bending
       frequency_hz: 7.881166691378869
@@ -136,7 +136,7 @@ bodies:
     - label: 6th lateral bending
       frequency_hz: 110.80371044905858
   wang2022:
-    config: studies/defaults/wang2022.yaml
+    config: studies/config/defaults/wang2022.yaml
     modes:
     - label: 1st vertical bending
       frequency_hz: 12.300000042872092
@@ -179,7 +179,7 @@ bodies:
     - label: 4th lateral bending
       frequency_hz: 168.72810670463636
   wang2022_beam:
-    config: studies/defaults/wang2022_beam.yaml
+    config: studies/config/defaults/wang2022_beam.yaml
     modes:
     - label: 1st vertical bending
       frequency_hz: 12.300000042872092
@@ -222,7 +222,7 @@ bodies:
     - label: 4th lateral bending
       frequency_hz: 168.72810670463636
   wang2022_shell:
-    config: studies/defaults/wang2022_shell.yaml
+    config: studies/config/defaults/wang2022_shell.yaml
     modes:
     - label: 1st racking
       frequency_hz: 9.304432724554486

@@ -17,7 +17,7 @@ import yaml
 
 from studies import __version__
 from studies.config import BUILTIN_BODIES, builtin_config
-from studies.modes import modal_analysis
+from studies.models.modes import modal_analysis
 
 GOLDEN = Path(__file__).with_name("frequencies.yaml")
 
@@ -28,7 +28,7 @@ GOLDEN = Path(__file__).with_name("frequencies.yaml")
 TOLERANCE = 1e-9
 
 HEADER = """\
-# Regression values: natural frequencies of the built-in carbodies (studies/defaults/*.yaml).
+# Regression values: natural frequencies of the built-in carbodies (studies/config/defaults/*.yaml).
 # Provenance: computed by this code (see generated_by); the first vertical bending frequency of
 # each Euler-Bernoulli body is also checked against its closed form in tests/test_golden.py, so
 # this file guards the other modes and the exact numerics, not the physics alone.
@@ -51,7 +51,7 @@ def golden_data():
     for name in sorted(BUILTIN_BODIES):
         result = modal_analysis(builtin_config(name))
         bodies[name] = {
-            "config": f"studies/defaults/{name}.yaml",
+            "config": f"studies/config/defaults/{name}.yaml",
             "modes": [
                 {"label": label, "frequency_hz": float(f)}
                 for label, f in zip(result.modes.labels, result.modes.frequency_hz, strict=True)
@@ -68,7 +68,7 @@ def golden_data():
 
 
 if __name__ == "__main__":
-    from studies.io import write_text_atomic
+    from studies.files import write_text_atomic
 
     write_text_atomic(GOLDEN, HEADER + yaml.safe_dump(golden_data(), sort_keys=False, width=100))
     print(f"wrote {GOLDEN}")

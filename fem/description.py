@@ -1,0 +1,193 @@
+"""What a carbody is, as one frozen description, and the one call that builds its FE model.
+
+Three kinds of body, each a frozen dataclass of plain numbers, sections and arrays:
+
+- :class:`BeamDescription`: a straight beam (Euler-Bernoulli or Timoshenko), uniform or with
+  properties interpolated between stations, with point masses;
+- :class:`ShellDescription`: the parametric extruded shell body of :mod:`fem.shell_carbody`
+  (section, openings, end walls, ring frames), one shell section per panel group, equipment
+  spread over node patches, and optionally the total mass the body must weigh;
+- :class:`MeshDescription`: an imported surface mesh with one section per face group.
+
+:func:`carbody_model` turns any of them into the model (:class:`fem.carbody.BeamModel` or
+:class:`fem.shell.ShellModel`) whose ``K`` and ``M`` the eigen solver takes. A configuration
+layer builds the description once; the FE code never sees a configuration.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from .carbody import PointMass, beam_carbody
+from .properties import BeamSection, ShellSection
+from .shell_mesh import ShellMesh
+
+__all__ = ["BeamDescription", "MeshDescription", "ShellDescription", "carbody_model",
+           "shell_total_mass"]
+
+
+@dataclass(frozen=True)
+class BeamDescription:
+    """A beam carbody along x from 0 to ``length``.
+
+    Attributes
+    ----------
+    length : float, m
+    elements : int
+    section : fem.properties.BeamSection
+        Scalars for a uniform beam; arrays over ``station_x`` otherwise.
+    theory : {"euler-bernoulli", "timoshenko"}
+    point_masses : tuple of fem.carbody.PointMass
+    station_x : (n_stations,) float, m, optional
+    """
+
+    length: float
+    elements: int
+    section: BeamSection
+    theory: str = "euler-bernoulli"
+    point_masses: tuple[PointMass, ...] = ()
+    station_x: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class ShellDescription:
+    """The parametric shell carbody of :func:`fem.shell_carbody.extruded_carbody`.
+
+    Attributes
+    ----------
+    length, width, height, corner_radius, element_size : float, m
+    end_walls : bool
+    windows, doors : dict, optional
+        Opening rows (keys of ``fem.shell_carbody.OPENING_KEYS``).
+    frames : dict, optional
+        Ring-frame stations (``spacing``, ``first_x``).
+    sections : dict of str to fem.properties.ShellSection
+        One per panel group (floor, side, roof, end), non-structural mass included.
+    frame_section : fem.properties.BeamSection, optional
+        Required with ``frames``.
+    point_masses : tuple of fem.carbody.PointMass
+        Equipment, each spread over the nodes within its ``patch_radius``.
+    total_mass : float, kg, optional
+        The mass the body, equipment included, must have: the difference to the mass of
+        ``sections``, frames and equipment is spread uniformly over the shell area.
+    nonstructural_mass_per_area : float, kg/m^2
+        The part of every section's ``mass_per_area`` that is not structure (for the message
+        when the structure alone is heavier than ``total_mass``).
+    """
+
+    length: float
+    width: float
+    height: float
+    sections: dict[str, ShellSection]
+    corner_radius: float = 0.0
+    element_size: float = 0.25
+    end_walls: bool = False
+    windows: dict | None = None
+    doors: dict | None = None
+    frames: dict | None = None
+    frame_section: BeamSection | None = None
+    point_masses: tuple[PointMass, ...] = ()
+    total_mass: float | None = None
+    nonstructural_mass_per_area: float = 0.0
+
+
+@dataclass(frozen=True)
+class MeshDescription:
+    """An imported surface mesh, along x from 0, with one shell section per face group.
+
+    Attributes
+    ----------
+    mesh : fem.shell_mesh.ShellMesh
+    sections : dict of str to fem.properties.ShellSection
+        One per name of ``mesh.group_names``.
+    point_masses : tuple of fem.carbody.PointMass
+    """
+
+    mesh: ShellMesh
+    sections: dict[str, ShellSection]
+    point_masses: tuple[PointMass, ...] = ()
+
+
+def shell_total_mass(mesh, sections, frame_section=None, point_masses=()):
+    """Mass of a shell body: its panels, ring frames and equipment, kg.
+
+    Parameters
+    ----------
+    mesh : fem.shell_mesh.ShellMesh
+    sections : dict of str to fem.properties.ShellSection
+    frame_section : fem.properties.BeamSection, optional
+    point_masses : sequence of fem.carbody.PointMass
+
+    Returns
+    -------
+    mass : float, kg
+    area : float, m^2
+        The shell area the panels cover.
+    """
+    from .shell_mesh import mesh_area
+
+    area = mesh_area(mesh)
+    mass = sum(sections[g].mass_per_area * a for g, a in area.items())
+    mass += sum(p.mass for p in point_masses)
+    if frame_section is not None and len(mesh.beams):
+        lengths = np.linalg.norm(np.diff(mesh.nodes[mesh.beams], axis=1)[:, 0], axis=1)
+        mass += frame_section.mass_per_length * np.sum(lengths)
+    return mass, sum(area.values())
+
+
+def _shell_mesh(d):
+    from .shell_carbody import extruded_carbody
+
+    return extruded_carbody(d.length, d.width, d.height, corner_radius=d.corner_radius,
+                            element_size=d.element_size, end_walls=d.end_walls,
+                            windows=d.windows, doors=d.doors, frames=d.frames)
+
+
+def _to_total_mass(d, mesh):
+    """The sections of ``d`` with the non-structural mass that gives ``d.total_mass``."""
+    mass, area = shell_total_mass(mesh, d.sections, d.frame_section, d.point_masses)
+    structural = mass - d.nonstructural_mass_per_area * area
+    nonstructural = (d.total_mass - structural) / area
+    if nonstructural < 0:
+        raise ValueError(f"total_mass: the structure alone weighs {structural:.0f} kg, more "
+                         f"than {d.total_mass:.0f} kg")
+    extra = nonstructural - d.nonstructural_mass_per_area
+    return {g: dataclasses.replace(s, mass_per_area=s.mass_per_area + extra)
+            for g, s in d.sections.items()}
+
+
+def carbody_model(description):
+    """The FE model of a carbody description: one call from description to K and M.
+
+    Parameters
+    ----------
+    description : BeamDescription, ShellDescription or MeshDescription
+
+    Returns
+    -------
+    fem.carbody.BeamModel or fem.shell.ShellModel
+
+    Raises
+    ------
+    ValueError
+        A ``total_mass`` lighter than the structure, or a description of no known kind.
+    """
+    from .shell import patch_masses, shell_model
+
+    d = description
+    if isinstance(d, BeamDescription):
+        return beam_carbody(d.length, d.elements, d.section, theory=d.theory,
+                            point_masses=d.point_masses, station_x=d.station_x)
+    if isinstance(d, ShellDescription):
+        mesh = _shell_mesh(d)
+        sections = d.sections if d.total_mass is None else _to_total_mass(d, mesh)
+        equipment = patch_masses(mesh.nodes, d.point_masses) if d.point_masses else None
+        return shell_model(mesh, sections, equipment, frame_section=d.frame_section)
+    if isinstance(d, MeshDescription):
+        equipment = patch_masses(d.mesh.nodes, d.point_masses) if d.point_masses else None
+        return shell_model(d.mesh, d.sections, equipment)
+    raise ValueError(f"not a carbody description: {type(d).__name__}")
+

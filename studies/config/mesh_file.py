@@ -1,0 +1,106 @@
+"""The surface mesh of ``carbody.model: mesh``: read once, its extent along x is the body length.
+
+An imported mesh lies along x; :func:`mesh_body_length` sets ``carbody.length`` to its extent
+when the configuration is read, and refuses a ``carbody.length`` given in the file that differs
+from it. The model builder (:mod:`studies.models.shell`) reads the mesh through the same cache.
+"""
+
+import dataclasses
+import functools
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ConfigError
+from .schema import config_path
+
+__all__ = ["LENGTH_TOLERANCE", "configured_mesh", "mesh_body_length", "mesh_extent"]
+
+# Relative agreement asked of a carbody.length given for a mesh body with the mesh's extent:
+# coordinates printed to 7 significant digits (float32 STL, many OBJ writers) are exact to
+# about 5e-8 of their size, so 1e-6 accepts a length copied from the mesh and refuses any other.
+LENGTH_TOLERANCE = 1e-6
+
+
+@functools.lru_cache(maxsize=4)
+def _read_mesh(path, merge_vertices, _stamp):
+    """The mesh of a file without its unused vertices (cached on path, options, mtime, size)."""
+    from fem.mesh_import import read_surface_mesh
+    from fem.shell_mesh import remove_unused_nodes
+
+    try:
+        mesh = read_surface_mesh(path, merge_vertices=merge_vertices)
+    except ValueError as e:
+        raise ConfigError(f"carbody.mesh.file: {e}") from e
+    return remove_unused_nodes(mesh)[0]
+
+
+def configured_mesh(config):
+    """The mesh of ``carbody.mesh.file`` as read (unused vertices dropped) and its path.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+
+    Returns
+    -------
+    mesh : fem.shell_mesh.ShellMesh
+    path : pathlib.Path
+
+    Raises
+    ------
+    ConfigError
+        If no file is given or it cannot be read as a surface mesh.
+    """
+    mc = config.carbody.mesh
+    if not mc.file:
+        raise ConfigError("carbody.mesh.file: required for carbody.model: mesh, got ''")
+    path = Path(config_path(config, mc.file))
+    try:
+        stat = path.stat()
+        stamp = (stat.st_mtime_ns, stat.st_size)
+    except OSError:
+        stamp = None  # read_surface_mesh reports the missing file
+    return _read_mesh(str(path), mc.merge_vertices, stamp), path
+
+
+def mesh_extent(mesh):
+    """Smallest and largest x of the mesh's nodes, m."""
+    x = np.asarray(mesh.nodes, float)[:, 0]
+    return float(x.min()), float(x.max())
+
+
+def mesh_body_length(config, length_given):
+    """The configuration of a mesh body with ``carbody.length`` set to the mesh's x extent.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+        With ``carbody.model: mesh``.
+    length_given : bool
+        Whether the file sets ``carbody.length``; if so it must equal the extent to
+        :data:`LENGTH_TOLERANCE` (relative).
+
+    Returns
+    -------
+    studies.config.Config
+
+    Raises
+    ------
+    ConfigError
+        If the mesh cannot be read, or the given length is not the mesh's.
+    """
+    mesh, path = configured_mesh(config)
+    x_min, x_max = mesh_extent(mesh)
+    extent = x_max - x_min
+    if not extent > 0.0:
+        raise ConfigError(f"carbody.mesh.file: the mesh in {path.name} has no extent along x "
+                          f"(every node at x = {x_min:g} m); the body axis is x")
+    given = config.carbody.length
+    if length_given and abs(given - extent) > LENGTH_TOLERANCE * extent:
+        raise ConfigError(
+            f"carbody.length: {given!r} m, but the mesh in {path.name} spans {extent:.9g} m "
+            f"along x (x = {x_min:.9g} to {x_max:.9g} m); leave carbody.length out for "
+            f"carbody.model: mesh (it is the mesh's extent) or give {extent:.9g}")
+    body = dataclasses.replace(config.carbody, length=extent)
+    return dataclasses.replace(config, carbody=body)

@@ -1,0 +1,208 @@
+"""YAML configuration of the shell carbody: ``carbody.shell`` (SI units).
+
+Used when ``carbody.model: shell`` (``carbody.mesh`` when ``carbody.model: mesh``);
+docs/config.md lists every key. The defaults are a plain aluminium box tube, 3 m x 3 m with
+10 mm walls; the built-in default vehicle body comes in its own file (studies/config/defaults/).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .schema import Field, between, fail, nonnegative, one_of, positive
+
+__all__ = [
+    "MeshConfig",
+    "MeshGroupConfig",
+    "MaterialConfig",
+    "ThicknessConfig",
+    "OpeningsConfig",
+    "DoubleSkinConfig",
+    "FramesConfig",
+    "ShellConfig",
+    "SHELL_SPECS",
+    "PANEL_GROUPS",
+]
+
+PANEL_GROUPS = ("floor", "side", "roof", "end")
+SIDES = ("both", "left", "right")
+
+
+@dataclass(frozen=True)
+class MaterialConfig:
+    """Isotropic linear-elastic material: Pa, -, kg/m^3 (default aluminium)."""
+
+    E: float = 70.0e9
+    nu: float = 0.33
+    rho: float = 2700.0
+
+
+@dataclass(frozen=True)
+class ThicknessConfig:
+    """Panel thickness per group, m; one number in the file sets all four."""
+
+    floor: float = 0.010
+    side: float = 0.010
+    roof: float = 0.010
+    end: float = 0.010
+
+    @classmethod
+    def from_number(cls, value, path):
+        """All panels of one thickness (``thickness: 0.01``)."""
+        if not value > 0:
+            raise fail(path, "must be > 0", value)
+        return cls(value, value, value, value)
+
+
+@dataclass(frozen=True)
+class OpeningsConfig:
+    """Rectangular openings in the side walls (windows, or doors from the floor up).
+
+    ``count`` openings per side, ``width`` x ``height`` m, lower edge at ``sill`` m above the
+    floor (0 for doors), spread evenly along the body unless ``first_x`` and ``pitch`` are
+    given (m).
+    """
+
+    count: int
+    width: float
+    height: float
+    sill: float = 0.0
+    sides: str = "both"
+    first_x: float | None = None
+    pitch: float | None = None
+
+
+@dataclass(frozen=True)
+class DoubleSkinConfig:
+    """Double-skin extruded panels: two skins of ``skin_thickness`` m, ``core_depth`` m apart.
+
+    Replaces the solid thickness: membrane 2 t_s, bending t_b with t_b^3 / 12 = 2 t_s (d/2)^2
+    (skins' own bending neglected), shear ``web_fraction`` of the membrane thickness, mass
+    ``2 t_s rho`` plus ``web_fraction`` of it for the core webs.
+    """
+
+    skin_thickness: float = 0.003
+    core_depth: float = 0.06
+    web_fraction: float = 0.3
+
+
+@dataclass(frozen=True)
+class FramesConfig:
+    """Transverse ring frames: thin-walled box beams around the section every ``spacing`` m.
+
+    ``depth`` (m, in the ring plane), ``width`` (m, along the body) and wall ``thickness``
+    (m) of the frame section, of the shell's material; stations from ``first_x`` (default:
+    centred on the body). Frames are Euler-Bernoulli beams sharing the shell nodes; they
+    stop at openings.
+    """
+
+    spacing: float
+    depth: float = 0.1
+    width: float = 0.05
+    thickness: float = 0.003
+    first_x: float | None = None
+
+
+@dataclass(frozen=True)
+class ShellConfig:
+    """The parametric shell carbody (an extruded section; docs/config.md)."""
+
+    width: float = 3.0                              # m, mid-surface
+    height: float = 3.0                             # m, mid-surface, floor to roof
+    corner_radius: float = 0.0                      # m; 0 = sharp box corners
+    thickness: ThicknessConfig = ThicknessConfig()  # m, or one number for all panels
+    material: MaterialConfig = MaterialConfig()
+    end_walls: bool = False
+    element_size: float = 0.25                      # m
+    double_skin: DoubleSkinConfig | None = None
+    nonstructural_mass: float = 0.0                 # kg/m^2 over every panel
+    total_mass: float | None = None                 # kg; sets the non-structural mass per area
+    windows: OpeningsConfig | None = None
+    doors: OpeningsConfig | None = None
+    frames: FramesConfig | None = None
+
+
+@dataclass(frozen=True)
+class MeshGroupConfig:
+    """Section of one face group of an imported mesh (m, kg/m^2)."""
+
+    name: str
+    thickness: float
+    nonstructural_mass: float = 0.0
+
+
+@dataclass(frozen=True)
+class MeshConfig:
+    """An imported surface mesh (``carbody.model: mesh``): one shell element per face.
+
+    ``file`` is relative to the config file's folder. Faces take ``thickness`` and
+    ``nonstructural_mass`` unless their group is listed in ``groups``. The body's axis is x:
+    the mesh is shifted to start at x = 0 and ``carbody.length`` is its extent along x
+    (studies.config.mesh_file.mesh_body_length).
+    """
+
+    file: str = ""
+    merge_vertices: bool = False
+    thickness: float = 0.010
+    nonstructural_mass: float = 0.0
+    material: MaterialConfig = MaterialConfig()
+    groups: tuple[MeshGroupConfig, ...] = ()
+
+
+SHELL_SPECS = {
+    FramesConfig: (
+        Field("spacing", "float", positive),
+        Field("depth", "float", positive),
+        Field("width", "float", positive),
+        Field("thickness", "float", positive),
+        Field("first_x", "float", nonnegative, optional=True),
+    ),
+    MeshGroupConfig: (
+        Field("name", "str"),
+        Field("thickness", "float", positive),
+        Field("nonstructural_mass", "float", nonnegative),
+    ),
+    MeshConfig: (
+        Field("file", "str"),
+        Field("merge_vertices", "bool"),
+        Field("thickness", "float", positive),
+        Field("nonstructural_mass", "float", nonnegative),
+        Field("material", MaterialConfig),
+        Field("groups", ("list", MeshGroupConfig)),
+    ),
+    MaterialConfig: (
+        Field("E", "float", positive),
+        Field("nu", "float", lambda v: None if 0.0 <= v < 0.5 else "must be in [0, 0.5)"),
+        Field("rho", "float", positive),
+    ),
+    ThicknessConfig: tuple(Field(g, "float", positive) for g in PANEL_GROUPS),
+    OpeningsConfig: (
+        Field("count", "int", between(0, 1000)),
+        Field("width", "float", positive),
+        Field("height", "float", positive),
+        Field("sill", "float", nonnegative),
+        Field("sides", "str", one_of(SIDES)),
+        Field("first_x", "float", nonnegative, optional=True),
+        Field("pitch", "float", positive, optional=True),
+    ),
+    DoubleSkinConfig: (
+        Field("skin_thickness", "float", positive),
+        Field("core_depth", "float", positive),
+        Field("web_fraction", "float", nonnegative),
+    ),
+    ShellConfig: (
+        Field("width", "float", positive),
+        Field("height", "float", positive),
+        Field("corner_radius", "float", nonnegative),
+        Field("thickness", ThicknessConfig),
+        Field("material", MaterialConfig),
+        Field("end_walls", "bool"),
+        Field("element_size", "float", positive),
+        Field("double_skin", DoubleSkinConfig, optional=True),
+        Field("nonstructural_mass", "float", nonnegative),
+        Field("total_mass", "float", positive, optional=True),
+        Field("windows", OpeningsConfig, optional=True),
+        Field("doors", OpeningsConfig, optional=True),
+        Field("frames", FramesConfig, optional=True),
+    ),
+}

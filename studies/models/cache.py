@@ -1,0 +1,251 @@
+"""A content-addressed cache of the FE solves: modal analyses and reduced bodies.
+
+An entry is named by the sha256 of exactly the inputs of its solve, so an edit that cannot
+change it (a vehicle parameter, a seat position, the track) finds the old entry:
+
+- ``CACHE/modes/KEY.npz``: the free-free modes (omega, shapes, rigid-body shapes, labels,
+  energy shares, solver) of :func:`studies.models.modes.modal_analysis`. KEY hashes what
+  :func:`studies.models.carbody.build_model` reads (``carbody.length``, ``model``, ``point_masses``
+  and the section of that model kind; the mesh file's bytes for ``model: mesh``), the number of
+  modes solved, the cache schema, the package version and the source of the FE code.
+- ``CACHE/reduced/KEY.npz`` and ``.yaml``: the reduced body (reduction.export's exchange file),
+  KEY hashing the modal KEY, ``carbody.reduction`` (without ``file``), the attachment points
+  and the resolved damping.
+
+Entries are written atomically (reduction.export.write_bytes_atomic): a reader sees a whole
+entry or none. An entry that cannot be read (truncated, corrupt, foreign, another DOF count)
+is logged, ignored and recomputed; it never stops a study.
+"""
+
+import dataclasses
+import hashlib
+import io
+import json
+import logging
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fem.eigen import Modes
+from reduction.export import read_reduced, write_bytes_atomic, write_reduced
+
+from .. import __version__
+from ..config import config_to_dict
+from ..config.schema import config_path
+from .carbody import build_model
+from .modes import ModalAnalysis, modal_analysis
+from .reduced_body import (
+    attachment_points,
+    fe_reduced_body,
+    reduce_config,
+    residual_count,
+    solve_config,
+    warn_residual_in_band,
+)
+
+__all__ = ["SCHEMA", "body_digest", "cached_modal_analysis", "cached_reduced_body",
+           "modes_key", "reduced_key", "solve_count"]
+
+SCHEMA = "carbody.cache/1"
+log = logging.getLogger(__name__)
+_FE_SOURCES = ("fem/*.py", "studies/models/carbody.py", "studies/models/shell.py",
+               "studies/models/modes.py", "studies/config/mesh_file.py")
+_code = {}
+
+
+def _code_digest():
+    """sha256 of the FE code (fem/ and the model builders): an edit of it empties the cache."""
+    if "fe" not in _code:
+        root = Path(__file__).resolve().parents[2]
+        digest = hashlib.sha256()
+        for path in sorted(p for pattern in _FE_SOURCES for p in root.glob(pattern)):
+            digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes())
+        _code["fe"] = digest.hexdigest()
+    return _code["fe"]
+
+
+def _sha256(payload):
+    return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
+
+
+def modes_key(config, n_modes):
+    """The cache key of the free-free modes of ``config``'s carbody, ``n_modes`` elastic modes."""
+    body = config_to_dict(config)["carbody"]
+    kind = body["model"]
+    inputs = {k: body[k] for k in ("length", "model", "point_masses", kind)}
+    if kind == "mesh" and body["mesh"]["file"]:
+        try:
+            inputs["mesh_sha256"] = hashlib.sha256(
+                config_path(config, body["mesh"]["file"]).read_bytes()).hexdigest()
+        except OSError:
+            pass  # build_model reports the missing file, naming the key
+    return _sha256({"schema": SCHEMA, "version": __version__, "code": _code_digest(),
+                    "carbody": inputs, "n_modes": int(n_modes)})
+
+
+def reduced_key(config):
+    """The cache key of the reduced body of ``config`` (``vehicle.carbody.modes: fe``)."""
+    reduction = config_to_dict(config)["carbody"]["reduction"]
+    reduction.pop("file", None)
+    damping = reduction["damping"]
+    if damping["ratio"] is None:
+        damping["ratio"] = config.vehicle.carbody.damping_ratio
+    points = [[p.name, [float(v) for v in p.position], float(p.radius)]
+              for p in attachment_points(config)]
+    return _sha256({"schema": SCHEMA, "version": __version__,
+                    "modes": modes_key(config, solve_config(config).analysis.n_modes),
+                    "reduction": reduction, "points": points})
+
+
+# ---------------------------------------------------------------- modal analyses
+_solves = {"modal_analysis": 0}
+
+
+def solve_count():
+    """How many FE modal analyses this process has solved through the cache (misses)."""
+    return _solves["modal_analysis"]
+
+
+def _write_modes(path, key, analysis):
+    modes = analysis.modes
+    arrays = {
+        "schema": np.array(SCHEMA), "key": np.array(key),
+        "n_dof": np.array(analysis.model.K.shape[0]), "omega": modes.omega,
+        "shapes": modes.shapes, "rigid_body_shapes": modes.rigid_body_shapes,
+        "labels": np.array(modes.labels, dtype=str), "solver": np.array(modes.solver),
+        "rigid_body_residual": np.array(modes.rigid_body_residual),
+        "share_kinds": np.array(list(analysis.energy_shares), dtype=str),
+        "shares": np.array(list(analysis.energy_shares.values()), float).reshape(
+            len(analysis.energy_shares), len(modes.omega)),
+        "eigen_seconds": np.array(analysis.seconds["eigen"]),
+    }
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_bytes_atomic(path, buffer.getvalue())
+
+
+def _read_modes(path, key):
+    """The arrays of a cache entry, or None if it is absent or unusable (logged)."""
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            entry = {k: f[k] for k in f.files}
+        n_dof, n = int(entry["n_dof"]), len(entry["omega"])
+        ok = (str(entry["schema"]) == SCHEMA and str(entry["key"]) == key
+              and entry["shapes"].shape == (n_dof, n)
+              and entry["rigid_body_shapes"].shape[0] == n_dof
+              and len(entry["labels"]) in (0, n) and entry["shares"].shape[1:] == (n,)
+              and len(entry["share_kinds"]) == len(entry["shares"]))
+    except Exception as e:  # noqa: BLE001 - any unreadable entry is recomputed
+        log.warning("cache entry %s is unreadable (%s: %s); recomputing", path,
+                    type(e).__name__, e)
+        return None
+    if not ok:
+        log.warning("cache entry %s does not match its name or shapes; recomputing", path)
+        return None
+    return entry
+
+
+def cached_modal_analysis(config, cache_dir, n_modes=None):
+    """:func:`studies.models.modes.modal_analysis` of ``config``, from the cache when possible.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+    cache_dir : str or Path
+        The cache folder (created if needed), e.g. ``sweep.cache_dir``.
+    n_modes : int, optional
+        Elastic modes to solve (default ``analysis.n_modes``).
+
+    Returns
+    -------
+    studies.models.modes.ModalAnalysis
+        On a hit, the FE model is rebuilt (deterministic, cheap) and the modes read back
+        exactly; ``seconds`` then has ``"cache_read"`` and the original ``"eigen"`` time.
+    """
+    n_modes = config.analysis.n_modes if n_modes is None else int(n_modes)
+    config = dataclasses.replace(
+        config, analysis=dataclasses.replace(config.analysis, n_modes=n_modes))
+    key = modes_key(config, n_modes)
+    path = Path(cache_dir) / "modes" / f"{key}.npz"
+    start = time.perf_counter()
+    entry = _read_modes(path, key)
+    if entry is not None:
+        model = build_model(config)
+        if model.K.shape[0] == int(entry["n_dof"]):
+            modes = Modes(omega=entry["omega"], shapes=entry["shapes"],
+                          rigid_body_shapes=entry["rigid_body_shapes"],
+                          labels=tuple(str(s) for s in entry["labels"]),
+                          solver=str(entry["solver"]),
+                          rigid_body_residual=float(entry["rigid_body_residual"]))
+            shares = dict(zip((str(k) for k in entry["share_kinds"]), entry["shares"],
+                              strict=True))
+            log.info("FE modes from the cache: %s", path)
+            return ModalAnalysis(config=config, model=model, modes=modes, energy_shares=shares,
+                                 seconds={"cache_read": time.perf_counter() - start,
+                                          "eigen": float(entry["eigen_seconds"])})
+        log.warning("cache entry %s has %d DOF, the model %d; recomputing", path,
+                    int(entry["n_dof"]), model.K.shape[0])
+    _solves["modal_analysis"] += 1
+    analysis = modal_analysis(config)
+    _write_modes(path, key, analysis)
+    return analysis
+
+
+# ---------------------------------------------------------------- reduced bodies
+def cached_reduced_body(config, cache_dir):
+    """The reduced FE carbody of ``vehicle.carbody.modes: fe``, from the cache when possible.
+
+    A ``carbody.reduction.file`` is read as it is; otherwise the modes come from
+    :func:`cached_modal_analysis` and the reduction from the cache or
+    :func:`studies.models.reduced_body.reduce_config`.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+    cache_dir : str or Path
+
+    Returns
+    -------
+    reduction.export.ReducedBody
+        ``source["cache_key"]`` is the entry's key; a cold and a warm call return equal bodies.
+    """
+    if config.carbody.reduction.file:
+        return fe_reduced_body(config)
+    key = reduced_key(config)
+    base = Path(cache_dir) / "reduced" / key
+    body = None
+    if base.with_suffix(".yaml").is_file():
+        try:
+            body = read_reduced(base.with_suffix(".yaml"))
+        except Exception as e:  # noqa: BLE001 - any unreadable entry is recomputed
+            log.warning("cache entry %s is unreadable (%s: %s); recomputing", base,
+                        type(e).__name__, e)
+        if body is not None and (body.source or {}).get("cache_key") != key:
+            log.warning("cache entry %s does not match its name; recomputing", base)
+            body = None
+    if body is not None:
+        if config.carbody.reduction.residual_modes:
+            warn_residual_in_band(body.frequency_hz[body.n_modes - residual_count(body):],
+                                  config.response.band_hz)
+        return dataclasses.replace(body, source={**body.source, "config": str(config.source)})
+    analysis = cached_modal_analysis(config, cache_dir, solve_config(config).analysis.n_modes)
+    body, _ = reduce_config(config, analysis=analysis)
+    body = dataclasses.replace(body, source={**(body.source or {}), "cache_key": key})
+    base.parent.mkdir(parents=True, exist_ok=True)
+    write_reduced(base, body)
+    return read_reduced(base.with_suffix(".yaml"))  # the very bytes a warm call returns
+
+
+def body_digest(body):
+    """sha256 of what the vehicle model reads from a reduced body (modes at the points)."""
+    digest = hashlib.sha256()
+    for name in ("frequency_hz", "damping_ratio", "modal_mass", "point_positions",
+                 "point_shapes", "mass", "centre_of_mass", "inertia"):
+        digest.update(np.ascontiguousarray(getattr(body, name), float).tobytes())
+    digest.update(json.dumps([list(body.point_names), list(body.labels),
+                              body.normalisation]).encode())
+    return digest.hexdigest()

@@ -1,0 +1,109 @@
+"""From a validated configuration to the carbody's description and its finite-element model.
+
+:func:`carbody_description` translates ``carbody`` (beam sections from the configured
+properties, shell panel sections, the imported mesh) into one frozen description;
+:func:`build_model` hands it to :func:`fem.description.carbody_model`.
+"""
+
+import numpy as np
+
+from fem.description import BeamDescription, carbody_model
+from fem.properties import BeamSection, thin_walled_box_inertias
+
+from ..config.carbody import PROPERTY_KEYS
+from ..errors import ConfigError
+
+__all__ = ["beam_section", "build_model", "carbody_description"]
+
+_DERIVED_INERTIAS = ("polar_inertia", "rotary_inertia_vertical", "rotary_inertia_lateral")
+
+
+def _resolved(values, width, height):
+    """Fill the inertias left as None from a thin-walled box of the section envelope."""
+    derived = dict(
+        zip(
+            _DERIVED_INERTIAS,
+            thin_walled_box_inertias(values["mass_per_length"], width, height),
+            strict=True,
+        )
+    )
+    return {k: derived[k] if v is None else v for k, v in values.items()}
+
+
+def beam_section(beam):
+    """Section properties of a beam configuration.
+
+    Parameters
+    ----------
+    beam : studies.config.BeamConfig
+
+    Returns
+    -------
+    section : BeamSection
+        Scalars for a uniform beam; arrays over the stations when ``beam.sections`` is given.
+    station_x : (n_stations,) float, m, or None
+    """
+    uniform = {name: getattr(beam, name) for name in PROPERTY_KEYS}
+    if not beam.sections:
+        values = _resolved(uniform, beam.section_width, beam.section_height)
+        return BeamSection(**values), None
+    rows = []
+    for station in beam.sections:
+        given = {n: getattr(station, n) for n in PROPERTY_KEYS}
+        row = {n: uniform[n] if given[n] is None else given[n] for n in PROPERTY_KEYS}
+        # an inertia derives from the station's own mass unless given here or on the beam
+        rows.append(_resolved(row, beam.section_width, beam.section_height))
+    section = BeamSection(**{n: np.array([r[n] for r in rows]) for n in PROPERTY_KEYS})
+    return section, np.array([s.x for s in beam.sections])
+
+
+def carbody_description(config):
+    """The description of a configuration's carbody, for :func:`fem.description.carbody_model`.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+
+    Returns
+    -------
+    fem.description.BeamDescription, ShellDescription or MeshDescription
+    """
+    body = config.carbody
+    if body.model == "shell":
+        from .shell import shell_description
+
+        return shell_description(config)
+    if body.model == "mesh":
+        from .shell import mesh_description
+
+        return mesh_description(config)
+    section, station_x = beam_section(body.beam)
+    return BeamDescription(body.length, body.beam.elements, section, theory=body.beam.theory,
+                           point_masses=body.point_masses, station_x=station_x)
+
+
+def build_model(config):
+    """The finite-element carbody of a configuration (beam, shell or mesh).
+
+    One description (:func:`carbody_description`) handed to fem in one call.
+
+    Parameters
+    ----------
+    config : studies.config.Config
+
+    Returns
+    -------
+    fem.carbody.BeamModel or fem.shell.ShellModel
+
+    Raises
+    ------
+    ConfigError
+        ``carbody.shell.total_mass`` lighter than the structure and its equipment.
+    """
+    description = carbody_description(config)
+    try:
+        return carbody_model(description)
+    except ValueError as e:
+        if str(e).startswith("total_mass:"):
+            raise ConfigError(f"carbody.shell.{e}") from None
+        raise

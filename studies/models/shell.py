@@ -1,0 +1,130 @@
+"""From a configuration to the description of a shell carbody (``carbody.model: shell``, ``mesh``).
+
+Body axis: every shell body lies along x from 0 to ``carbody.length`` (x = 0 leads), as the
+vehicle, its attachment points and the point masses expect. The parametric body is generated
+that way. An imported mesh is shifted along x so that its smallest x is 0 (y and z are kept),
+and its length is its extent along x, which
+:func:`studies.config.mesh_file.mesh_body_length` sets as ``carbody.length`` when the
+configuration is read.
+"""
+
+import dataclasses
+import logging
+
+import numpy as np
+
+from fem.description import MeshDescription, ShellDescription
+from fem.properties import ShellSection, box_frame_section, plate_section
+
+from ..config.mesh_file import LENGTH_TOLERANCE, configured_mesh, mesh_extent
+from ..config.shell import PANEL_GROUPS
+from ..errors import ConfigError
+
+__all__ = ["mesh_description", "shell_description", "shell_sections"]
+
+log = logging.getLogger(__name__)
+
+def _panel_section(shell, group, nonstructural):
+    material = shell.material
+    t = getattr(shell.thickness, group)
+    if shell.double_skin is None:
+        return plate_section(material.E, material.nu, material.rho, t, nonstructural)
+    ds = shell.double_skin
+    membrane = 2.0 * ds.skin_thickness
+    bending = (12.0 * 2.0 * ds.skin_thickness * (ds.core_depth / 2.0) ** 2) ** (1.0 / 3.0)
+    mass = material.rho * membrane * (1.0 + ds.web_fraction) + nonstructural
+    return ShellSection(
+        E=material.E,
+        nu=material.nu,
+        membrane_thickness=membrane,
+        bending_thickness=bending,
+        shear_thickness=ds.web_fraction * membrane,
+        mass_per_area=mass,
+        rotary_inertia_per_area=material.rho * membrane * (ds.core_depth / 2.0) ** 2,
+    )
+
+
+def shell_sections(shell, nonstructural_mass_per_area=None):
+    """One :class:`ShellSection` per panel group (floor, side, roof, end).
+
+    Parameters
+    ----------
+    shell : studies.config.shell.ShellConfig
+    nonstructural_mass_per_area : float, kg/m^2, optional
+        Overrides ``shell.nonstructural_mass``.
+    """
+    nsm = shell.nonstructural_mass if nonstructural_mass_per_area is None else (
+        nonstructural_mass_per_area)
+    return {g: _panel_section(shell, g, nsm) for g in PANEL_GROUPS}
+
+
+def _openings(o):
+    if o is None:
+        return None
+    return {"count": o.count, "width": o.width, "height": o.height, "sill": o.sill,
+            "sides": o.sides, "first_x": o.first_x, "pitch": o.pitch}
+
+
+def shell_description(config):
+    """The description of a configuration's parametric shell body (``carbody.model: shell``).
+
+    With ``total_mass`` the non-structural mass per area is set, when the model is built, so
+    that the body, its equipment (``carbody.point_masses``, on patches of nodes) included,
+    weighs that much.
+
+    Returns
+    -------
+    fem.description.ShellDescription
+    """
+    body, shell = config.carbody, config.carbody.shell
+    frame = None
+    if shell.frames is not None:
+        f, m = shell.frames, shell.material
+        frame = box_frame_section(m.E, m.nu, m.rho, f.depth, f.width, f.thickness)
+    return ShellDescription(
+        length=body.length, width=shell.width, height=shell.height,
+        sections=shell_sections(shell), corner_radius=shell.corner_radius,
+        element_size=shell.element_size, end_walls=shell.end_walls,
+        windows=_openings(shell.windows), doors=_openings(shell.doors),
+        frames=None if shell.frames is None else {"spacing": shell.frames.spacing,
+                                                  "first_x": shell.frames.first_x},
+        frame_section=frame, point_masses=body.point_masses, total_mass=shell.total_mass,
+        nonstructural_mass_per_area=shell.nonstructural_mass)
+
+
+def mesh_description(config):
+    """The description of an imported surface mesh body (``carbody.model: mesh``).
+
+    Nodes keep the file's order; vertices no face uses are dropped (they would carry no
+    stiffness), which keeps the order of the others. The mesh is shifted along x so that it
+    starts at x = 0 (module docstring); ``carbody.length`` must be its extent (it is, for a
+    configuration read by :func:`studies.config.parse_config`, unless the file changed since).
+
+    Returns
+    -------
+    fem.description.MeshDescription
+    """
+    mc = config.carbody.mesh
+    mesh, path = configured_mesh(config)
+    x_min, x_max = mesh_extent(mesh)
+    length = config.carbody.length
+    if abs((x_max - x_min) - length) > LENGTH_TOLERANCE * length:
+        raise ConfigError(f"carbody.length: {length!r} m, but the mesh in {path.name} spans "
+                          f"{x_max - x_min:.9g} m along x; a mesh body's length is its extent "
+                          "(parse_config sets it; the file may have changed since)")
+    if x_min != 0.0:
+        log.info("%s: mesh shifted by %g m along x to start at x = 0", path.name, -x_min)
+        mesh = dataclasses.replace(mesh, nodes=mesh.nodes - np.array([x_min, 0.0, 0.0]))
+    listed = {g.name: g for g in mc.groups}
+    unknown = sorted(set(listed) - set(mesh.group_names))
+    if unknown:
+        raise ConfigError(f"carbody.mesh.groups: no face group {unknown[0]!r} in {path.name}; "
+                          f"groups: {', '.join(mesh.group_names)}")
+    m = mc.material
+    sections = {}
+    for name in mesh.group_names:
+        g = listed.get(name)
+        t = g.thickness if g else mc.thickness
+        nsm = g.nonstructural_mass if g else mc.nonstructural_mass
+        sections[name] = plate_section(m.E, m.nu, m.rho, t, nsm)
+    return MeshDescription(mesh, sections, config.carbody.point_masses)
