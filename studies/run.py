@@ -52,8 +52,7 @@ class RunResult:
         :func:`run_designs`.
     devices : dict of str to studies.analyses.device_variants.DeviceRide
         Per variant, in the order run.
-    convergence : dict
-        :func:`studies.analyses.convergence.convergence_study`.
+    convergence : studies.analyses.convergence.ConvergenceResult
     seconds : dict of str to float
         Each step's time and the ``total``, s.
     files : tuple of pathlib.Path
@@ -68,7 +67,7 @@ class RunResult:
     reduced: object
     designs: dict
     devices: dict
-    convergence: dict
+    convergence: object
     seconds: dict
     files: tuple = ()
 
@@ -76,7 +75,7 @@ class RunResult:
         """``results.json`` of the report folder: modes, comparison, designs, devices, times."""
         return {"modes": self.modes, "comparison": self.comparison, "designs": self.designs,
                 "devices": {name: ride.to_json() for name, ride in self.devices.items()},
-                "convergence": self.convergence, "seconds": self.seconds}
+                "convergence": self.convergence.to_json(), "seconds": self.seconds}
 
 
 class _Steps:

@@ -43,19 +43,19 @@ def study():
 def test_study_has_the_contract_keys_and_shapes(study):
     for suffix in ("", "_residual"):
         for key in ("rms_centre_mps2", "sperling_centre"):
-            values = np.array(study[key + suffix])
+            values = np.array(getattr(study, key + suffix))
             assert values.shape == (9, 2), key + suffix  # counts 0..8 x 2 speeds
             assert np.all(np.isfinite(values)) and np.all(values > 0)
-        assert 0 <= study["converged_n_modes" + suffix] <= 8
-        assert np.array(study["rms_bogie_mps2" + suffix]).shape == (9, 2, 2)
-    assert study["n_modes"] == list(range(9)) and study["speeds_kmh"] == [200.0, 300.0]
-    assert np.array(study["mode_contribution_centre_mps2"]).shape == (8, 2)
-    json.dumps(study)  # JSON-ready
+        assert 0 <= getattr(study, "converged_n_modes" + suffix) <= 8
+        assert np.array(getattr(study, "rms_bogie_mps2" + suffix)).shape == (9, 2, 2)
+    assert study.n_modes == list(range(9)) and study.speeds_kmh == [200.0, 300.0]
+    assert np.array(study.mode_contribution_centre_mps2).shape == (8, 2)
+    json.dumps(study.to_json())  # JSON-ready
 
 
 def test_the_first_vertical_bending_mode_dominates_the_centre(study):
-    contributions = np.array(study["mode_contribution_centre_mps2"])
-    labels = [m["label"] for m in study["modes"]]
+    contributions = np.array(study.mode_contribution_centre_mps2)
+    labels = [m["label"] for m in study.modes]
     assert labels[int(np.argmax(contributions[:, 0]))] == "1st vertical bending"
     # antisymmetric modes have a node at the centre: no contribution there
     second = labels.index("2nd vertical bending")
@@ -66,17 +66,17 @@ def test_residual_modes_bring_the_rigid_count_closer(study):
     # with no elastic mode kept, the static correction already carries the body's flexibility:
     # reference the 8-mode result; measured on the default beam 47 % -> 6.5 % (docs/
     # reduction.md); the test asks for at least half of the error removed at every speed
-    plain = np.array(study["rms_centre_mps2"])
-    residual = np.array(study["rms_centre_mps2_residual"])
+    plain = np.array(study.rms_centre_mps2)
+    residual = np.array(study.rms_centre_mps2_residual)
     assert np.all(np.abs(residual[0] / plain[-1] - 1) < 0.5 * np.abs(plain[0] / plain[-1] - 1))
 
 
 def test_beam_mesh_study_observes_the_fourth_order_of_cubic_elements(study):
-    mesh = study["mesh"]
-    assert mesh["parameter"] == "elements" and mesh["values"] == [10, 20, 40]
-    order = mesh["observed_order"][mesh["labels"].index("1st vertical bending")]
+    mesh = study.mesh
+    assert mesh.parameter == "elements" and mesh.values == [10, 20, 40]
+    order = mesh.observed_order[mesh.labels.index("1st vertical bending")]
     assert order == pytest.approx(4.0, abs=0.15)  # Euler-Bernoulli, Hermite cubics: O(h^4)
-    torsion = mesh["observed_order"][mesh["labels"].index("1st torsion")]
+    torsion = mesh.observed_order[mesh.labels.index("1st torsion")]
     assert torsion == pytest.approx(2.0, abs=0.1)  # linear torsion elements: O(h^2)
 
 
@@ -144,15 +144,15 @@ def test_shell_mesh_study_refines_from_the_configured_size():
         "width": 2.0, "height": 2.0, "element_size": 0.5, "end_walls": True}},
         "analysis": {"n_modes": 6}})
     mesh = mesh_convergence(config, n_tracked=3)
-    assert mesh["parameter"] == "element_size"
-    np.testing.assert_allclose(mesh["values"], [0.5, 0.5 / 2**0.5, 0.25])
-    table = np.array(mesh["frequencies_hz"])
+    assert mesh.parameter == "element_size"
+    np.testing.assert_allclose(mesh.values, [0.5, 0.5 / 2**0.5, 0.25])
+    table = np.array(mesh.frequencies_hz)
     assert table.shape == (3, 3) and np.all(np.isfinite(table))
     # theory for these bilinear shells: frequency error O(h^2) (NAFEMS FV12 gives 1.97-2.00,
     # tests/test_shell_quad.py); this tube's breathing modes converge at least that fast (3.0,
     # 3.1, 2.9 measured at 0.5 / 0.354 / 0.25 m, still pre-asymptotic), so the lower limit is the
     # theoretical 2 less 0.5 for the pre-asymptotic scatter
-    assert all(p is not None and p > 1.5 for p in mesh["observed_order"])
+    assert all(p is not None and p > 1.5 for p in mesh.observed_order)
 
 
 def test_paper_convention_shares_scale_like_the_ride_rms(study):
@@ -161,12 +161,12 @@ def test_paper_convention_shares_scale_like_the_ride_rms(study):
     # and so every mode's share of it, is sqrt(2 pi * 2) = sqrt(4 pi) times the physical one.
     raw = {**SMALL, "response": {**SMALL["response"], "convention": "paper"}}
     paper = convergence_study(parse_config(raw), mesh=False)
-    physical = np.array(study["mode_contribution_centre_mps2"])
-    shares = np.array(paper["mode_contribution_centre_mps2"])
+    physical = np.array(study.mode_contribution_centre_mps2)
+    shares = np.array(paper.mode_contribution_centre_mps2)
     significant = physical > 1e-9 * physical.max()
     # rounding only: the same responses scaled
     np.testing.assert_allclose(shares[significant] / physical[significant], np.sqrt(4 * np.pi),
                                rtol=1e-10)
-    np.testing.assert_allclose(np.array(paper["rms_centre_mps2"])
-                               / np.array(study["rms_centre_mps2"]), np.sqrt(4 * np.pi),
+    np.testing.assert_allclose(np.array(paper.rms_centre_mps2)
+                               / np.array(study.rms_centre_mps2), np.sqrt(4 * np.pi),
                                rtol=1e-10)

@@ -127,7 +127,7 @@ def test_report_states_the_answers(small_run):
                     "## Mode-count convergence", "## Mesh convergence"):
         assert heading in text, heading
     conv = results.convergence
-    assert f"**{conv['converged_n_modes']}** elastic modes" in text
+    assert f"**{conv.converged_n_modes}** elastic modes" in text
     data = json.loads((out / "results.json").read_text())
     assert data["devices"]["LQG"]["rms_mps2"] == results.devices["LQG"].rms_mps2
     # the LQG's cost weighs the centre and the pitch acceleration (pitch shows over the
@@ -142,18 +142,18 @@ def test_convergence_csv_holds_every_count_and_the_report_a_summary(small_run):
     conv = results.convergence
     rows = list(csv.DictReader((out / "convergence.csv").open()))
     # counts x speeds x points
-    assert len(rows) == len(conv["n_modes"]) * len(conv["speeds_kmh"]) * 3
+    assert len(rows) == len(conv.n_modes) * len(conv.speeds_kmh) * 3
     # rows: count, speed, then the centre and each bogie
     second_bogie = rows[(4 * 2 + 0) * 3 + 2]
     assert (second_bogie["n_modes"], second_bogie["speed_kmh"]) == ("4", "200.0")
-    assert float(second_bogie["sperling_residual"]) == conv["sperling_bogie_residual"][4][0][1]
+    assert float(second_bogie["sperling_residual"]) == conv.sperling_bogie_residual[4][0][1]
     centre = [float(r["rms_mps2"]) for r in rows if r["point"] == "centre"]
-    np.testing.assert_array_equal(centre, np.ravel(conv["rms_centre_mps2"]))
+    np.testing.assert_array_equal(centre, np.ravel(conv.rms_centre_mps2))
     text = (out / "report.md").read_text()
     table = text.split("### RMS vertical acceleration at the body centre")[1].split("\n\n")[1]
     tabled = [int(line.split("|")[1]) for line in table.splitlines()[2:]]
-    assert len(tabled) <= 12 and tabled[-1] == conv["n_modes"][-1]
-    assert conv["converged_n_modes"] in tabled
+    assert len(tabled) <= 12 and tabled[-1] == conv.n_modes[-1]
+    assert conv.converged_n_modes in tabled
 
 
 def test_default_run_from_the_command_line(tmp_path, monkeypatch, capsys):

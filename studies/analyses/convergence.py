@@ -19,6 +19,7 @@ order ``log(d_12 / d_23) / log(r)``.
 import dataclasses
 import logging
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -42,11 +43,78 @@ from ..models.reduced_body import (
 from ..models.vehicle import build_vehicle
 from .device_variants import device_ride
 
-__all__ = ["SCHEMA", "convergence_study", "converged_count", "mesh_convergence",
-           "format_convergence", "summary_counts"]
+__all__ = ["SCHEMA", "ConvergenceResult", "MeshConvergence", "convergence_study",
+           "converged_count", "format_convergence", "mesh_convergence", "summary_counts"]
 
 SCHEMA = "carbody.convergence/1"
 log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class MeshConvergence:
+    """Frequencies of the global modes at three meshes and their observed order.
+
+    Attributes
+    ----------
+    parameter : {"elements", "element_size"}
+    values : list of float
+        The parameter at each mesh, coarsest first (element size in m).
+    labels : list of str
+        The modes followed.
+    frequencies_hz : list of list of float
+        Mesh x mode, Hz.
+    observed_order : list of float or None
+        Per mode; None outside the asymptotic range.
+    change_finest_percent : list of float
+        The last refinement's change, %.
+    """
+
+    parameter: str
+    values: list
+    labels: list
+    frequencies_hz: list
+    observed_order: list
+    change_finest_percent: list
+
+
+@dataclass(frozen=True)
+class ConvergenceResult:
+    """Comfort against the number of elastic modes kept, with and without residual modes.
+
+    Lists, JSON-ready; outer lists over ``n_modes``, inner over ``speeds_kmh`` (and bogies for
+    the ``_bogie`` entries). Every quantity comes twice: plain and suffixed ``_residual`` (with
+    the residual-flexibility modes). :meth:`to_json` is the ``carbody.convergence/1`` document
+    of docs/validation.md.
+    """
+
+    source: str
+    model: str
+    n_dof: int
+    tolerance: float
+    n_modes: list
+    speeds_kmh: list
+    convention: str
+    modes: list
+    mode_contribution_centre_mps2: list
+    rms_centre_mps2: list
+    sperling_centre: list
+    rms_bogie_mps2: list
+    sperling_bogie: list
+    converged_n_modes: int
+    converged_n_modes_by_quantity: dict
+    rms_centre_mps2_residual: list
+    sperling_centre_residual: list
+    rms_bogie_mps2_residual: list
+    sperling_bogie_residual: list
+    converged_n_modes_residual: int
+    converged_n_modes_by_quantity_residual: dict
+    residual_frequencies_hz: list
+    mesh: MeshConvergence | None
+    seconds: float
+
+    def to_json(self):
+        """The result as the JSON document (``schema`` first)."""
+        return {"schema": SCHEMA, **dataclasses.asdict(self)}
 
 
 def _progress(iterable, total, description):
@@ -120,11 +188,7 @@ def convergence_study(config, tolerance=0.01, mesh=True, analysis=None):
 
     Returns
     -------
-    dict
-        JSON-ready; keys ``n_modes``, ``speeds_kmh``, ``rms_centre_mps2``, ``sperling_centre``,
-        ``converged_n_modes`` (outer lists: mode counts, inner: speeds), the same suffixed
-        ``_residual``, and ``rms_bogie_mps2``, ``sperling_bogie`` (count x speed x bogie),
-        ``modes``, ``mode_contribution_centre_mps2``, ``mesh``.
+    ConvergenceResult
     """
     if not 0.0 < tolerance < 1.0:
         raise ConfigError(f"tolerance: must be between 0 and 1, got {tolerance}")
@@ -155,7 +219,7 @@ def convergence_study(config, tolerance=0.01, mesh=True, analysis=None):
     contributions = _mode_contributions(config, build_vehicle(fe_config, reduced=full))
     warn_residual_in_band(residual_hz[-1], config.response.band_hz)
 
-    result = {"schema": SCHEMA, "source": source_label(config.source),
+    result = {"source": source_label(config.source),
               "model": config.carbody.model,
               "n_dof": int(analysis.model.K.shape[0]), "tolerance": tolerance,
               "n_modes": counts.tolist(),
@@ -181,7 +245,7 @@ def convergence_study(config, tolerance=0.01, mesh=True, analysis=None):
     result["residual_frequencies_hz"] = residual_hz
     result["mesh"] = mesh_convergence(config, analysis) if mesh else None
     result["seconds"] = time.perf_counter() - start
-    return result
+    return ConvergenceResult(**result)
 
 
 def _refined(config, factor):
@@ -211,8 +275,7 @@ def mesh_convergence(config, analysis=None, n_tracked=6):
 
     Returns
     -------
-    dict or None
-        ``{"parameter", "values", "frequencies_hz" (mesh x mode), "labels", "observed_order"}``;
+    MeshConvergence or None
         None for an imported mesh (it cannot be refined).
     """
     model = config.carbody.model
@@ -245,10 +308,10 @@ def mesh_convergence(config, analysis=None, n_tracked=6):
     else:
         parameter = "element_size"
         values = [config.carbody.shell.element_size / f for f in factors]
-    return {"parameter": parameter, "values": values, "labels": labels,
-            "frequencies_hz": table.tolist(),
-            "observed_order": [None if not np.isfinite(p) else float(p) for p in order],
-            "change_finest_percent": (100 * np.abs(d23 / table[2])).tolist()}
+    return MeshConvergence(
+        parameter=parameter, values=values, labels=labels, frequencies_hz=table.tolist(),
+        observed_order=[None if not np.isfinite(p) else float(p) for p in order],
+        change_finest_percent=(100 * np.abs(d23 / table[2])).tolist())
 
 
 def summary_counts(result, rows=12):
@@ -256,8 +319,7 @@ def summary_counts(result, rows=12):
 
     Parameters
     ----------
-    result : dict
-        A :func:`convergence_study` result.
+    result : ConvergenceResult
     rows : int
         Most counts returned.
 
@@ -265,9 +327,9 @@ def summary_counts(result, rows=12):
     -------
     list of int, ascending
     """
-    counts = result["n_modes"]
-    keep = {counts[0], counts[-1], result["converged_n_modes"],
-            result["converged_n_modes_residual"]}
+    counts = result.n_modes
+    keep = {counts[0], counts[-1], result.converged_n_modes,
+            result.converged_n_modes_residual}
     n = 1
     while len(keep) < rows and n < counts[-1]:
         keep.add(n)
@@ -280,24 +342,23 @@ def format_convergence(result, counts=None):
 
     Parameters
     ----------
-    result : dict
-        A :func:`convergence_study` result.
+    result : ConvergenceResult
     counts : sequence of int, optional
         The mode counts tabled (default: every count of the study).
     """
-    speeds = result["speeds_kmh"]
+    speeds = result.speeds_kmh
     head = " | ".join(f"{v:g} km/h" for v in speeds)
-    shown = set(result["n_modes"] if counts is None else counts)
-    lines = [f"# Mode-count convergence ({result['model']} carbody, {result['n_dof']} DOF)", "",
-             f"Source: {result['source']}; tolerance {100 * result['tolerance']:g} %; "
-             f"convention {result['convention']}.", ""]
+    shown = set(result.n_modes if counts is None else counts)
+    lines = [f"# Mode-count convergence ({result.model} carbody, {result.n_dof} DOF)", "",
+             f"Source: {result.source}; tolerance {100 * result.tolerance:g} %; "
+             f"convention {result.convention}.", ""]
     for title, key in (("RMS vertical acceleration at the body centre, m/s^2",
                         "rms_centre_mps2"),
                        ("Sperling index at the body centre", "sperling_centre")):
         lines += [f"## {title}", "",
                   f"| modes | {head} | with residual modes: {head} |",
                   "|---:|" + "---:|" * (2 * len(speeds))]
-        for n, a, b in zip(result["n_modes"], result[key], result[key + "_residual"],
+        for n, a, b in zip(result.n_modes, getattr(result, key), getattr(result, key + "_residual"),
                            strict=True):
             if n not in shown:
                 continue
@@ -305,31 +366,31 @@ def format_convergence(result, counts=None):
             lines.append(f"| {n} | {cells} |")
         lines.append("")
     lines += [f"Converged (all speeds, centre and bogies, RMS and Sperling within "
-              f"{100 * result['tolerance']:g} % of {result['n_modes'][-1]} modes): "
-              f"**{result['converged_n_modes']} modes** without, "
-              f"**{result['converged_n_modes_residual']} modes** with residual modes.", "",
+              f"{100 * result.tolerance:g} % of {result.n_modes[-1]} modes): "
+              f"**{result.converged_n_modes} modes** without, "
+              f"**{result.converged_n_modes_residual} modes** with residual modes.", "",
               "| quantity | modes | with residual modes |", "|:---|---:|---:|"]
-    by, by_r = result["converged_n_modes_by_quantity"], \
-        result["converged_n_modes_by_quantity_residual"]
+    by, by_r = result.converged_n_modes_by_quantity, \
+        result.converged_n_modes_by_quantity_residual
     lines += [f"| {name} | {by[name]} | {by_r[name]} |" for name in by] + [""]
-    contributions = np.array(result["mode_contribution_centre_mps2"])
+    contributions = np.array(result.mode_contribution_centre_mps2)
     if contributions.size:
         lines += ["## Largest mode contributions to the centre acceleration (RMS, m/s^2)", "",
                   f"| mode | f (Hz) | label | {head} |", "|---:|---:|:---|" + "---:|" * len(speeds)]
         for i in np.argsort(-contributions.max(axis=1))[:8]:
-            mode = result["modes"][i]
+            mode = result.modes[i]
             cells = " | ".join(f"{v:.3g}" for v in contributions[i])
             lines.append(f"| {i + 1} | {mode['frequency_hz']:.2f} | {mode['label']} | {cells} |")
         lines.append("")
-    mesh = result.get("mesh")
+    mesh = result.mesh
     if mesh:
         lines += ["## Mesh convergence of the frequencies (Hz)", "",
-                  f"| {mesh['parameter']} | " + " | ".join(mesh["labels"]) + " |",
-                  "|---:|" + "---:|" * len(mesh["labels"])]
-        for value, row in zip(mesh["values"], mesh["frequencies_hz"], strict=True):
+                  f"| {mesh.parameter} | " + " | ".join(mesh.labels) + " |",
+                  "|---:|" + "---:|" * len(mesh.labels)]
+        for value, row in zip(mesh.values, mesh.frequencies_hz, strict=True):
             lines.append(f"| {value:g} | " + " | ".join(f"{f:.5f}" for f in row) + " |")
-        orders = " | ".join("-" if p is None else f"{p:.2f}" for p in mesh["observed_order"])
-        changes = " | ".join(f"{c:.2g} %" for c in mesh["change_finest_percent"])
+        orders = " | ".join("-" if p is None else f"{p:.2f}" for p in mesh.observed_order)
+        changes = " | ".join(f"{c:.2g} %" for c in mesh.change_finest_percent)
         lines += [f"| observed order | {orders} |", f"| last change | {changes} |", "",
                   "An order is shown only where the changes shrink with one sign (the "
                   "asymptotic range); '-' means the meshes are not yet there.", ""]

@@ -307,15 +307,15 @@ def _device_findings(devices):
 def _convergence_findings(conv):
     """How many modes are enough, and what the last mesh refinement changes."""
     lines = []
-    lines.append(f"- Modes: **{conv['converged_n_modes']}** elastic modes keep every RMS and "
-                 f"Sperling value within {100 * conv['tolerance']:g} % of "
-                 f"{conv['n_modes'][-1]} modes ({conv['converged_n_modes_residual']} with "
+    lines.append(f"- Modes: **{conv.converged_n_modes}** elastic modes keep every RMS and "
+                 f"Sperling value within {100 * conv.tolerance:g} % of "
+                 f"{conv.n_modes[-1]} modes ({conv.converged_n_modes_residual} with "
                  "residual-flexibility modes).")
-    mesh = conv.get("mesh")
+    mesh = conv.mesh
     if mesh:
-        change = max(mesh["change_finest_percent"])
+        change = max(mesh.change_finest_percent)
         lines.append(f"- Mesh: the last refinement changes the tracked frequencies by up to "
                      f"{change:.2g} % (observed orders: "
-                     + ", ".join("-" if p is None else f"{p:.1f}" for p in mesh["observed_order"])
+                     + ", ".join("-" if p is None else f"{p:.1f}" for p in mesh.observed_order)
                      + ").")
     return lines

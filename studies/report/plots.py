@@ -40,39 +40,40 @@ def save_figure(figure, path):
 def convergence_figure(result, path):
     """RMS and Sperling at the body centre against the mode count, one line per speed."""
     plt = _pyplot()
-    panels = 3 if result.get("mesh") else 2
+    panels = 3 if result.mesh else 2
     figure, axes = plt.subplots(1, panels, figsize=(5.2 * panels, 4.2))
-    counts = result["n_modes"]
-    colours = plt.cm.viridis(np.linspace(0.0, 0.9, len(result["speeds_kmh"])))
+    counts = result.n_modes
+    colours = plt.cm.viridis(np.linspace(0.0, 0.9, len(result.speeds_kmh)))
     for ax, key, title in ((axes[0], "rms_centre_mps2", "RMS acceleration, centre (m/s²)"),
                            (axes[1], "sperling_centre", "Sperling index, centre")):
-        plain, residual = np.array(result[key]), np.array(result[key + "_residual"])
-        for k, speed in enumerate(result["speeds_kmh"]):
+        plain = np.array(getattr(result, key))
+        residual = np.array(getattr(result, key + "_residual"))
+        for k, speed in enumerate(result.speeds_kmh):
             ax.plot(counts, plain[:, k], "-o", ms=3, color=colours[k], label=f"{speed:g} km/h")
             ax.plot(counts, residual[:, k], "--", color=colours[k])
-        ax.axvline(result["converged_n_modes"], color="k", lw=0.8)
-        ax.axvline(result["converged_n_modes_residual"], color="k", lw=0.8, ls="--")
+        ax.axvline(result.converged_n_modes, color="k", lw=0.8)
+        ax.axvline(result.converged_n_modes_residual, color="k", lw=0.8, ls="--")
         ax.set_xlabel("elastic modes kept")
         ax.set_title(title)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, title="solid: modes only\ndashed: + residual modes",
                    title_fontsize=7, loc="lower right", framealpha=0.9)
-    mesh = result.get("mesh")
+    mesh = result.mesh
     if mesh:
         ax = axes[2]
-        table = np.array(mesh["frequencies_hz"], float)
+        table = np.array(mesh.frequencies_hz, float)
         finest = table[-1]  # the meshes run coarse to fine
-        for j, label in enumerate(mesh["labels"]):
+        for j, label in enumerate(mesh.labels):
             error = np.abs(table[:-1, j] / finest[j] - 1.0)
-            ax.loglog(mesh["values"][:-1], np.where(error > 0, error, np.nan), "-o", ms=3,
+            ax.loglog(mesh.values[:-1], np.where(error > 0, error, np.nan), "-o", ms=3,
                       label=label)
-        _mesh_ticks(ax, mesh["values"][:-1])
-        ax.set_xlabel(mesh["parameter"].replace("_", " "))
+        _mesh_ticks(ax, mesh.values[:-1])
+        ax.set_xlabel(mesh.parameter.replace("_", " "))
         ax.set_title("frequency change against the finest mesh")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7)
-    figure.suptitle(f"How many modes? {result['model']} carbody, "
-                    f"{Path(result['source']).name}",
+    figure.suptitle(f"How many modes? {result.model} carbody, "
+                    f"{Path(result.source).name}",
                     fontsize=10)
     save_figure(figure, path)
 
@@ -162,18 +163,18 @@ def frequency_convergence_figure(mesh, path):
     """Frequencies of the global modes against the mesh, relative to the finest."""
     plt = _pyplot()
     figure, axes = plt.subplots(1, 2, figsize=(10.4, 4.0))
-    table = np.array(mesh["frequencies_hz"], float)
-    for j, label in enumerate(mesh["labels"]):
-        axes[0].plot(mesh["values"], table[:, j], "-o", ms=3, label=label)
+    table = np.array(mesh.frequencies_hz, float)
+    for j, label in enumerate(mesh.labels):
+        axes[0].plot(mesh.values, table[:, j], "-o", ms=3, label=label)
         change = np.abs(table[:-1, j] / table[-1, j] - 1.0)
-        axes[1].loglog(mesh["values"][:-1], np.where(change > 0, change, np.nan), "-o", ms=3,
+        axes[1].loglog(mesh.values[:-1], np.where(change > 0, change, np.nan), "-o", ms=3,
                        label=label)
-    _mesh_ticks(axes[1], mesh["values"][:-1])
+    _mesh_ticks(axes[1], mesh.values[:-1])
     axes[0].set_ylabel("frequency (Hz)")
     axes[1].set_ylabel("|f / f(finest) - 1|")
     for ax in axes:
-        ax.set_xlabel(mesh["parameter"].replace("_", " ") + (" (m)" if "size" in
-                                                              mesh["parameter"] else ""))
+        ax.set_xlabel(mesh.parameter.replace("_", " ") + (" (m)" if "size" in
+                                                              mesh.parameter else ""))
         ax.grid(alpha=0.3, which="both")
     axes[0].legend(fontsize=7)
     save_figure(figure, path)

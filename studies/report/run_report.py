@@ -89,17 +89,17 @@ def convergence_rows(conv, devices):
     """
     points = [p["name"] for p in next(iter(devices.values()))["points"]]
     rows = []
-    for i, n in enumerate(conv["n_modes"]):
-        for k, kmh in enumerate(conv["speeds_kmh"]):
+    for i, n in enumerate(conv.n_modes):
+        for k, kmh in enumerate(conv.speeds_kmh):
             for j, point in enumerate(points):
                 values = []
                 for suffix in ("", "_residual"):
                     if j == 0:
-                        values += [conv["rms_centre_mps2" + suffix][i][k],
-                                   conv["sperling_centre" + suffix][i][k]]
+                        values += [getattr(conv, "rms_centre_mps2" + suffix)[i][k],
+                                   getattr(conv, "sperling_centre" + suffix)[i][k]]
                     else:
-                        values += [conv["rms_bogie_mps2" + suffix][i][k][j - 1],
-                                   conv["sperling_bogie" + suffix][i][k][j - 1]]
+                        values += [getattr(conv, "rms_bogie_mps2" + suffix)[i][k][j - 1],
+                                   getattr(conv, "sperling_bogie" + suffix)[i][k][j - 1]]
                 rows.append([n, kmh, point, values[0], values[1], values[2], values[3]])
     return rows
 
@@ -109,7 +109,7 @@ def _convergence_section(conv):
     counts = summary_counts(conv)
     text = format_convergence(conv, counts).replace("\n## ", "\n### ")
     text = text.replace("# Mode-count", "## Mode-count", 1)
-    note = (f"The tables show {len(counts)} of the {len(conv['n_modes'])} mode counts; every "
+    note = (f"The tables show {len(counts)} of the {len(conv.n_modes)} mode counts; every "
             "count, at the centre and over each bogie, is in `convergence.csv`.")
     return text.replace("\n\n### RMS vertical", f"\n\n{note}\n\n### RMS vertical", 1)
 
@@ -160,7 +160,7 @@ def _markdown(results, files):
               "![transmissibility](transmissibility.png)", "",
               _convergence_section(results.convergence),
               "![mode-count convergence](convergence.png)", ""]
-    if results.convergence.get("mesh"):
+    if results.convergence.mesh:
         lines += ["![frequency convergence](frequency_convergence.png)", ""]
     lines += ["## Files", "", *(f"- `{Path(f).name}`" for f in files), "",
               "Mode shapes: open `modes.html` in a browser (no network needed).", ""]
@@ -204,9 +204,9 @@ def write_report(results, out, config_dict):
                ("psd.png", lambda p: psd_figure(devices, [speeds[0], speeds[-1]], p)),
                ("transmissibility.png", lambda p: transmissibility_figure(devices, p)),
                ("convergence.png", lambda p: convergence_figure(conv, p))]
-    if conv.get("mesh"):
+    if conv.mesh:
         figures.append(("frequency_convergence.png",
-                        lambda p: frequency_convergence_figure(conv["mesh"], p)))
+                        lambda p: frequency_convergence_figure(conv.mesh, p)))
     for name, draw in figures:
         draw(out / name)
         files.append(out / name)
