@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from fem.shell_carbody import extruded_carbody, wang2022_default
-from studies.viewer.geometry import split_quads
+from fem.shell_mesh import split_quads
 from studies.viewer.mode_set import ModeSet
 from studies.viewer.page import pack_commands, write_html
 from studies.viewer.scene import build_scene

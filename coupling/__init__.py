@@ -35,14 +35,16 @@ Depends on :mod:`fem` (closed-form beam modes); used by :mod:`studies`.
 from .comfort import comfort_index_vertical, sperling_index, sperling_index_from_psd, weighted_rms
 from .control import ControlError, kalman_gain, lqg, lqr, output_weights
 from .delays import delay_response, pade_delay, wheelset_delays
-from .device_tuning import device_response, ride_objective, tune_passive
+from .device_tuning import device_response, tune_passive
 from .parameters import Bogie, Device, ModalCarbody, Suspension, Vehicle, beam_modal_carbody
 from .pseudo_excitation import frequency_response, pseudo_excitation_psd
+from .ride_objectives import ride_objective
 from .simulate import simulate, simulate_clipped, wheelset_inputs
 from .spectral import rms_from_psd
 from .state_space import StateSpace, vehicle_state_space, with_controller, with_state_feedback
 from .swarm import particle_swarm
-from .track import TrackSpectrum, track_realisation, track_spectrum
+from .track import TrackSpectrum, track_spectrum
+from .track_realisation import track_realisation
 from .vehicle import vehicle_matrices
 
 __all__ = [

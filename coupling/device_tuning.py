@@ -17,7 +17,7 @@ update
 exactly the response of the vehicle assembled with that device, at O(n_f n_y) per design and
 no eigen solve (tests/test_device_tuning.py: equal to :func:`frequency_response` of the
 directly assembled vehicle to 1e-9). The ride objectives are those of
-:mod:`coupling.ride_objectives` (re-exported here); :func:`tune_passive` minimises one of
+:mod:`coupling.ride_objectives`; :func:`tune_passive` minimises one of
 them over any subset of (k, c, b) in log scale: a seeded Latin-hypercube start, then a bounded
 Nelder-Mead search (tested on Warburton's closed-form absorber optimum to 1 %).
 """
@@ -40,17 +40,8 @@ from .state_space import vehicle_state_space
 from .vehicle import vehicle_matrices
 
 __all__ = [
-    "OBJECTIVE_KINDS",
-    "OVER_SPEEDS",
-    "PARAMETERS",
-    "DeviceObjective",
-    "DeviceResponse",
-    "TuningResult",
-    "device_response",
-    "output_rms",
-    "output_sperling",
-    "ride_objective",
-    "tune_passive",
+    "PARAMETERS", "DeviceObjective", "DeviceResponse", "TuningResult", "device_response",
+    "output_rms", "output_sperling", "tune_passive"
 ]
 
 PARAMETERS = ("stiffness", "damping", "inertance")

@@ -1,13 +1,13 @@
 r"""Ride with a realisable semi-active force: linear LQR loop against its realised version.
 
 :func:`realised_ride` runs a state-feedback design twice on one seeded random track
-(:func:`coupling.track.track_realisation`): with the linear force ``-K x``
+(:func:`coupling.track_realisation.track_realisation`): with the linear force ``-K x``
 (:func:`coupling.simulate.simulate`) and with the force an adjustable damper plus adjustable
 inerter can give (:func:`coupling.simulate.simulate_semi_active`), and reports RMS values,
 Sperling indices (from the FFT periodogram of each series), force RMS values and the power
 injection share of the linear demand.
 
-Statistical error (the functions are in :mod:`coupling.sample_statistics`, re-exported here).
+Statistical error (the functions are in :mod:`coupling.sample_statistics`).
 For a stationary Gaussian zero-mean process with one-sided PSD S (rad/s)
 the sample mean square over a duration T much longer than its correlation time has
 
@@ -51,16 +51,7 @@ from .spectral import line_widths
 from .state_space import with_state_feedback
 from .track_realisation import track_realisation
 
-__all__ = [
-    "RealisedRide",
-    "batch_means_error",
-    "periodogram",
-    "ratio_batch_error",
-    "realised_ride",
-    "realised_ride_to_error",
-    "required_duration",
-    "rms_relative_error",
-]
+__all__ = ["RealisedRide", "realised_ride", "realised_ride_to_error", "required_duration"]
 
 SETTLE_DECAY = np.log(1e3)  # transients from rest decayed to 1e-3 before the RMS window
 RATIO_ERROR = 0.02  # relative standard error of the realisable RMS (ratio estimate)
@@ -170,7 +161,7 @@ def realised_ride(system, gain, velocity_rows, spectrum, speed, wheelset_x, leng
     batches : int
         Number of batches of :func:`batch_means_error`.
     method : {"gaussian", "random_phase"}
-        Of :func:`coupling.track.track_realisation`.
+        Of :func:`coupling.track_realisation.track_realisation`.
     band_hz : (2,) float, Hz, optional
         Excite only the track wavelengths seen in this frequency band at ``speed`` (the band
         of a PEM ride, so both see the same track); the PEM spectrum that sets the length is

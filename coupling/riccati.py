@@ -21,7 +21,7 @@ relative residual at most ``RESIDUAL_RTOL``; estimated relative rounding error o
 
 :func:`riccati_residual` is the relative residual the solver accepts, public so that a caller
 can report it. :class:`ControlError` and :func:`check_shape` come from :mod:`coupling.checks`,
-the bottom of every control module's imports (re-exported here and by :mod:`coupling.control`).
+the bottom of every control module's imports (re-exported by the :mod:`coupling.control` facade).
 
 Validation (tests/test_control.py): scalar, double-integrator and Kalman closed forms to 1e-12
 (observed 2e-15), agreement with scipy's QZ solver, Riccati residual < 1e-8 on seeded 20-state
@@ -35,7 +35,7 @@ import scipy.linalg as sl
 from .checks import ControlError, check_plant, check_shape
 from .controllability import uncontrollable_eigenvalues
 
-__all__ = ["ControlError", "care", "check_shape", "riccati_residual"]
+__all__ = ["care", "riccati_residual"]
 
 _EPS = np.finfo(float).eps
 RESIDUAL_RTOL = 1e-8  # relative Riccati residual above which a solution is rejected

@@ -23,7 +23,7 @@ The rational spectra are :math:`S = C / ((\Omega^2 + a^2)(\Omega^2 + b^2))`:
 Validation (tests/test_track.py): hand-evaluated values to 4 eps; band variances in space and
 time equal (quadrature vs closed form, 1e-11); shaping filter :math:`|H|^2/\pi` equal to the
 temporal PSD to 1e-12 and its Lyapunov variance to the closed form.
-Random profiles of these spectra: :mod:`coupling.track_realisation` (re-exported here).
+Random profiles of these spectra: :mod:`coupling.track_realisation`.
 """
 
 import difflib
@@ -32,19 +32,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .checks import positive_value
-from .track_realisation import REALISATION_METHODS, realisation_wavenumbers, track_realisation
 
 __all__ = [
-    "REALISATION_METHODS",
-    "SPECTRUM_NAMES",
-    "TrackSpectrum",
-    "fra_spectrum",
-    "german_spectrum",
-    "realisation_wavenumbers",
-    "shaping_filter",
-    "table_spectrum",
-    "track_realisation",
-    "track_spectrum",
+    "SPECTRUM_NAMES", "TrackSpectrum", "fra_spectrum", "german_spectrum", "shaping_filter",
+    "table_spectrum", "track_spectrum"
 ]
 
 CM2 = 1e-4  # m^2 per cm^2

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from fem.carbody import PointMass
 from studies.config import (
     BUILTIN_BODIES,
     DEFAULT_CONFIG_PATH,
@@ -19,13 +20,7 @@ from studies.config import (
     load_config,
     parse_config,
 )
-from studies.config.carbody import (
-    PROPERTY_KEYS,
-    BeamConfig,
-    CarbodyConfig,
-    PointMass,
-    SectionStation,
-)
+from studies.config.carbody import PROPERTY_KEYS, BeamConfig, CarbodyConfig, SectionStation
 
 
 def beam(**keys):

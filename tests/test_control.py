@@ -14,16 +14,8 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.linalg import solve_continuous_are, solve_continuous_lyapunov
 
-from coupling.control import (
-    ControlError,
-    check_shape,
-    closed_loop,
-    kalman_gain,
-    lqe,
-    lqg,
-    lqr,
-    output_weights,
-)
+from coupling.checks import ControlError, check_shape
+from coupling.control import closed_loop, kalman_gain, lqe, lqg, lqr, output_weights
 from coupling.control import riccati_residual as control_riccati_residual
 
 RTOL_CLOSED_FORM = 1e-12  # see module docstring

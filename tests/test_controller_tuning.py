@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from coupling.control import ControlError
+from coupling.checks import ControlError
 from coupling.device_lqr import lqr_device_gain, lqr_device_plant
 from coupling.lqr_tuning import feedback_responses, lqr_weights_gain, tune_lqr_weights
 from coupling.pseudo_excitation import feedback_response, pseudo_excitation_psd

@@ -8,15 +8,10 @@ from scipy.linalg import solve_continuous_lyapunov
 from vehicles import PIB, PT, wang2022_vehicle
 
 from coupling.comfort import sperling_index_from_psd
-from coupling.device_tuning import (
-    OBJECTIVE_KINDS,
-    DeviceObjective,
-    DeviceResponse,
-    device_response,
-    tune_passive,
-)
+from coupling.device_tuning import DeviceObjective, DeviceResponse, device_response, tune_passive
 from coupling.parameters import Device
 from coupling.pseudo_excitation import frequency_response, pseudo_excitation_psd
+from coupling.ride_objectives import OBJECTIVE_KINDS
 from coupling.spectral import frequency_grid, rms_from_psd, track_input_psd
 from coupling.state_space import (
     acceleration,

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from coupling.control import ControlError
+from coupling.checks import ControlError
 from coupling.device_lqr import lqr_device_design, lqr_device_plant
 from coupling.parameters import Device
 from coupling.state_space import acceleration, vehicle_state_space

@@ -26,13 +26,14 @@ import scipy.stats
 from numpy.testing import assert_allclose
 from vehicles import saib_loop
 
+from coupling.checks import ControlError
 from coupling.pseudo_excitation import output_covariance, pseudo_excitation_psd
-from coupling.riccati import ControlError
 from coupling.semi_active import gaussian_power_statistics
 from coupling.simulate import simulate, wheelset_inputs
 from coupling.spectral import line_widths
 from coupling.state_space import with_state_feedback
-from coupling.track import german_spectrum, track_realisation
+from coupling.track import german_spectrum
+from coupling.track_realisation import track_realisation
 
 SPEED = 350 / 3.6
 SPECTRUM = german_spectrum("low")

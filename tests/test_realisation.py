@@ -16,14 +16,14 @@ import scipy.signal
 from numpy.testing import assert_allclose, assert_array_equal
 from vehicles import saib_loop
 
+from coupling.checks import ControlError
 from coupling.comfort import sperling_equivalent_weighting, sperling_index_from_psd
-from coupling.control import ControlError
 from coupling.pseudo_excitation import pseudo_excitation_psd
-from coupling.realisation import (
+from coupling.realisation import realised_ride
+from coupling.sample_statistics import (
     batch_means_error,
     periodogram,
     ratio_batch_error,
-    realised_ride,
     rms_relative_error,
 )
 from coupling.semi_active import reachable_force_interval, realisable_force
@@ -32,7 +32,8 @@ from coupling.spectral import rms_from_psd
 from coupling.state_space import (
     with_state_feedback,
 )
-from coupling.track import german_spectrum, realisation_wavenumbers, track_realisation
+from coupling.track import german_spectrum
+from coupling.track_realisation import realisation_wavenumbers, track_realisation
 
 SPEED = 350 / 3.6
 SPECTRUM = german_spectrum("low")

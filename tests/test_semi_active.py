@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from coupling.control import ControlError
+from coupling.checks import ControlError
 from coupling.semi_active import clip_semi_active, power_injection_share, realisable_force
 
 

@@ -104,7 +104,8 @@ def test_wheelset_inputs_are_the_delayed_profile():
 
 def _period_mean_square(method, seed, length=1000.0, dx=0.05):
     """Mid-body acceleration mean square over one period of a periodic random track."""
-    from coupling.track import german_spectrum, realisation_wavenumbers, track_realisation
+    from coupling.track import german_spectrum
+    from coupling.track_realisation import realisation_wavenumbers, track_realisation
 
     v = wang2022_vehicle(PIB)
     system = vehicle_state_space(vehicle_matrices(v), [acceleration(12.25)])

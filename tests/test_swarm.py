@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from coupling.control import ControlError
+from coupling.checks import ControlError
 from coupling.swarm import SwarmResult, particle_swarm
 
 LOWER, UPPER = [1e-6] * 3, [1e6] * 3  # Wang et al. 2022's range of the weights q1, q2, q3

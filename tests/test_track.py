@@ -13,12 +13,11 @@ from coupling.track import (
     TrackSpectrum,
     fra_spectrum,
     german_spectrum,
-    realisation_wavenumbers,
     shaping_filter,
     table_spectrum,
-    track_realisation,
     track_spectrum,
 )
+from coupling.track_realisation import realisation_wavenumbers, track_realisation
 
 EPS = np.finfo(float).eps
 WAVENUMBERS = np.array([0.0, 0.0206, 0.1, 2 * np.pi / 10, 1.0, 10.0])  # rad/m

@@ -12,8 +12,10 @@ import numpy as np
 import pytest
 import umsgpack
 
-from studies.cli import UserError, main
+from fem.shell_mesh import split_quads
+from studies.cli import main
 from studies.config import load_config, parse_config
+from studies.errors import UserError
 from studies.models.modes import modal_analysis
 from studies.viewer.geometry import (
     VIRIDIS,
@@ -21,7 +23,6 @@ from studies.viewer.geometry import (
     drawn_modes,
     node_frames,
     shell_surface,
-    split_quads,
     vertex_displacements,
     viridis,
 )

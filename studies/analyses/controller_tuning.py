@@ -14,7 +14,7 @@ executor's ``map`` (studies.analyses.executor: local processes or a Dask cluster
 
 import numpy as np
 
-from coupling.control import ControlError
+from coupling.checks import ControlError
 from coupling.device_lqr import LQR_OUTPUTS, lqr_device_plant
 from coupling.lqr_tuning import feedback_responses, local_search, tune_lqr_weights
 from coupling.ride_objectives import OBJECTIVE_KINDS, ride_objective

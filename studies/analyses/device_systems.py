@@ -12,7 +12,7 @@ import dataclasses
 
 import numpy as np
 
-from coupling.control import ControlError
+from coupling.checks import ControlError
 from coupling.device_lqr import lqr_device_gain
 from coupling.lqg_suspension import LqgSuspension
 from coupling.parameters import Device

@@ -16,7 +16,7 @@ from .shell import MeshConfig, ShellConfig
 
 __all__ = [
     "CARBODY_SPECS", "MAX_ELEMENTS", "MAX_MODES", "MODELS", "PROPERTY_KEYS", "AnalysisConfig",
-    "BeamConfig", "CarbodyConfig", "PointMass", "SectionStation", "check_carbody",
+    "BeamConfig", "CarbodyConfig", "SectionStation", "check_carbody"
 ]
 
 PROPERTY_KEYS = ("EI_vertical", "EI_lateral", "GJ", "EA", "mass_per_length",

@@ -6,14 +6,12 @@ Used by :mod:`studies.papers.wang2022` and :mod:`studies.papers.khadanga`.
 
 import numpy as np
 
-from coupling.control import (
-    power_injection_share,
-)
+from coupling.semi_active import power_injection_share
 from coupling.simulate import simulate, simulate_clipped, wheelset_inputs
 from coupling.state_space import (
     with_state_feedback,
 )
-from coupling.track import track_realisation
+from coupling.track_realisation import track_realisation
 
 __all__ = ["coupled_frequencies_hz", "format_reproduction", "modal_controllability",
            "realisability"]

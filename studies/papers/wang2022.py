@@ -9,9 +9,7 @@ what does not is in docs/papers.md.
 
 
 
-from coupling.control import (
-    ControlError,
-)
+from coupling.checks import ControlError
 from coupling.device_lqr import (
     lqr_device_design,
 )

@@ -21,15 +21,8 @@ import numpy as np
 from fem.shell_mesh import split_quads
 
 __all__ = [
-    "VIRIDIS",
-    "Surface",
-    "beam_box_surface",
-    "drawn_modes",
-    "node_frames",
-    "shell_surface",
-    "split_quads",
-    "vertex_displacements",
-    "viridis",
+    "VIRIDIS", "Surface", "beam_box_surface", "drawn_modes", "node_frames", "shell_surface",
+    "vertex_displacements", "viridis"
 ]
 
 # matplotlib's viridis at 0, 0.1, ..., 1 (sRGB, 0-255); linear interpolation between the stops

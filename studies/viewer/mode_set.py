@@ -110,7 +110,7 @@ def mode_set_from_reduced(body, section, source="reduced body"):
 
     Raises
     ------
-    studies.cli.UserError
+    studies.errors.UserError
         No node shapes, or nothing to draw them on.
     """
     nodes, shapes = body.nodes, body.node_shapes
@@ -194,7 +194,7 @@ def select_modes(labels, requested):
 
     Raises
     ------
-    studies.cli.UserError
+    studies.errors.UserError
         A number outside 1 .. ``len(labels)``.
     """
     if not requested:

@@ -90,7 +90,7 @@ class LiveServer:
 
     Raises
     ------
-    studies.cli.UserError
+    studies.errors.UserError
         The port is taken.
     """
 
