@@ -83,11 +83,11 @@ def main():
             cache = Path(tmp) / name.replace(" ", "_").replace(",", "")
             for state in ("cold", "warm", "resumed"):
                 seconds, result = timed(config, cache, state, **executor)
-                numbers = {k: v for k, v in result.items() if k not in TIMING}
+                numbers = {k: v for k, v in result.to_json().items() if k not in TIMING}
                 reference = reference or numbers
-                run = len(result["points"]) - result["resumed_points"]
+                run = len(result.points) - result.resumed_points
                 print(f"| {name} | {state} | "
-                      f"{result['seconds']['fe']:.1f} | {seconds:.1f} | {run} | "
+                      f"{result.seconds['fe']:.1f} | {seconds:.1f} | {run} | "
                       f"{'yes' if numbers == reference else 'NO'} |", flush=True)
 
 

@@ -135,7 +135,7 @@ def _ride(args):
     from .analyses.ride_summary import comfort_summary, format_comfort
 
     summary = comfort_summary(load_config(args.config))
-    _report(format_comfort(summary), summary, args.json)
+    _report(format_comfort(summary), summary.to_json(), args.json)
 
 
 def _convergence(args):

@@ -141,7 +141,7 @@ def run_designs(config, devices, reduced=None, designs="tuned"):
         return {"designs": designs, "objective": None,
                 "devices": paper_designs(config, names)}
     tuned = tune_study(config, names, reduced=reduced, lqr_speeds_kmh=config.track.speeds_kmh)
-    return {"designs": "tuned", "objective": tuned["objective"], "devices": tuned["devices"]}
+    return {"designs": "tuned", "objective": tuned.objective, "devices": tuned.devices}
 
 
 def _design(designs, name):

@@ -85,11 +85,11 @@ def test_dask_map_submit_and_as_completed(cluster):
 def test_sweep_on_dask_equals_the_local_run_bit_for_bit(cluster, tmp_path):
     local = sweep(config_of(FE, tmp_path / "local", workers=2))
     on_dask = sweep(config_of(FE, tmp_path / "dask"), scheduler=cluster)
-    assert on_dask["executor"] == f"dask ({cluster})" and same(on_dask, local)
+    assert on_dask.executor == f"dask ({cluster})" and same(on_dask, local)
     data = copy.deepcopy(FE)
     data["sweep"].update(scheduler=cluster)  # a scheduler in the config implies dask
     from_config = sweep(config_of(data, tmp_path / "config"))
-    assert from_config["executor"] == f"dask ({cluster})" and same(from_config, local)
+    assert from_config.executor == f"dask ({cluster})" and same(from_config, local)
 
 
 def test_dask_without_a_scheduler_starts_a_local_cluster(tmp_path):
@@ -97,7 +97,7 @@ def test_dask_without_a_scheduler_starts_a_local_cluster(tmp_path):
     data = copy.deepcopy(FE)
     data["sweep"].update(executor="dask", workers=1)
     on_dask = sweep(config_of(data, tmp_path / "dask"))
-    assert on_dask["executor"] == "dask (a local cluster)"
+    assert on_dask.executor == "dask (a local cluster)"
     assert same(on_dask, sweep(config_of(FE, tmp_path / "local", workers=1)))
 
 

@@ -55,8 +55,8 @@ def config_of(data, tmp_path, **sweep_keys):
 
 def same(a, b):
     """Two sweep results equal in every number and name (not in timing)."""
-    return {k: v for k, v in a.items() if k not in TIMING} == \
-        {k: v for k, v in b.items() if k not in TIMING}
+    return {k: v for k, v in a.to_json().items() if k not in TIMING} == \
+        {k: v for k, v in b.to_json().items() if k not in TIMING}
 
 
 @pytest.fixture
@@ -74,9 +74,9 @@ def solves(monkeypatch):
 def test_closed_form_points_are_device_ride_calls(tmp_path):
     config = config_of(CLOSED, tmp_path, workers=1)
     result = sweep(config)
-    assert result["values"] == [0.0, 2000.0] and result["devices"] == ["PT", "PIB", "SAT"]
-    assert result["speeds_kmh"] == [200.0, 300.0] and result["resumed_points"] == 0
-    points = iter(result["points"])
+    assert result.values == [0.0, 2000.0] and result.devices == ["PT", "PIB", "SAT"]
+    assert result.speeds_kmh == [200.0, 300.0] and result.resumed_points == 0
+    points = iter(result.points)
     for i, value_config in enumerate(sweep_configs(config)):
         assert value_config.vehicle.devices[0].inertance == CLOSED["sweep"]["values"][i]
         for j, device in enumerate(CLOSED["sweep"]["devices"]):
@@ -84,19 +84,19 @@ def test_closed_form_points_are_device_ride_calls(tmp_path):
             direct = device_ride(value_config, device).to_json()
             assert {k: point[k] for k in direct} == direct  # bit for bit
             assert point["value"] == CLOSED["sweep"]["values"][i]
-            assert result["rms_centre_mps2"][i][j] == [row[0] for row in direct["rms_mps2"]]
-            assert result["sperling_centre"][i][j] == [row[0] for row in direct["sperling"]]
-            assert result["errors"][i][j] == direct["errors"] == [None, None]
+            assert result.rms_centre_mps2[i][j] == [row[0] for row in direct["rms_mps2"]]
+            assert result.sperling_centre[i][j] == [row[0] for row in direct["sperling"]]
+            assert result.errors[i][j] == direct["errors"] == [None, None]
     # PT and SAT replace the configured device by Wang et al. 2022's PT: the inertance cannot matter
-    assert result["rms_centre_mps2"][0][0] == result["rms_centre_mps2"][1][0]
-    assert result["rms_centre_mps2"][0][1] != result["rms_centre_mps2"][1][1]
+    assert result.rms_centre_mps2[0][0] == result.rms_centre_mps2[1][0]
+    assert result.rms_centre_mps2[0][1] != result.rms_centre_mps2[1][1]
 
 
 def test_fe_carbody_is_solved_once_and_points_match_a_fresh_solve(tmp_path, solves):
     config = config_of(FE, tmp_path, workers=1)
     result = sweep(config)
     assert len(solves) == 1  # a vehicle parameter: one carbody for both values
-    points = iter(result["points"])
+    points = iter(result.points)
     for value_config in sweep_configs(config):
         body, _ = reduce_config(value_config)  # solved from scratch, with node shapes
         for device in FE["sweep"]["devices"]:
@@ -104,7 +104,7 @@ def test_fe_carbody_is_solved_once_and_points_match_a_fresh_solve(tmp_path, solv
             point = next(points)
             assert {k: point[k] for k in direct} == direct
     again = sweep(config)
-    assert len(solves) == 1 and again["resumed_points"] == 4 and same(again, result)
+    assert len(solves) == 1 and again.resumed_points == 4 and same(again, result)
 
 
 def test_a_carbody_sweep_solves_each_body_once_and_the_cache_serves_the_rerun(tmp_path, solves):
@@ -114,16 +114,16 @@ def test_a_carbody_sweep_solves_each_body_once_and_the_cache_serves_the_rerun(tm
     config = config_of(data, tmp_path, workers=1)
     result = sweep(config)
     assert solves == [4.0e9, 5.0e9]  # the repeated value is the same body
-    assert result["points"][0] == result["points"][2]
+    assert result.points[0] == result.points[2]
     first = sweep_configs(config)[1]
-    assert {k: result["points"][1][k] for k in ("rms_mps2", "sperling")} == {
+    assert {k: result.points[1][k] for k in ("rms_mps2", "sperling")} == {
         k: getattr(device_ride(first, "PIB", reduced=reduce_config(first)[0]), k)
         for k in ("rms_mps2", "sperling")}
     # the point files gone, the FE cache kept: the rerun computes the points, solves nothing
     for path in (tmp_path / "cache" / "sweeps").rglob("*.json"):
         path.unlink()
     again = sweep(config)
-    assert solves == [4.0e9, 5.0e9] and again["resumed_points"] == 0 and same(again, result)
+    assert solves == [4.0e9, 5.0e9] and again.resumed_points == 0 and same(again, result)
 
 
 def test_an_int_key_takes_integer_values(tmp_path):
@@ -135,7 +135,7 @@ def test_an_int_key_takes_integer_values(tmp_path):
     assert [c.response.lines for c in configs] == [100, 150]
     assert all(isinstance(c.response.lines, int) for c in configs)
     result = sweep(config)
-    assert result["points"][1]["rms_mps2"] == device_ride(configs[1], "PIB").rms_mps2
+    assert result.points[1]["rms_mps2"] == device_ride(configs[1], "PIB").rms_mps2
 
 
 @pytest.mark.parametrize(("path", "kind"), [
@@ -172,7 +172,7 @@ def test_resume_after_an_interruption_runs_only_the_rest(tmp_path, monkeypatch):
 
     monkeypatch.setattr(sweep_module, "_point_task", counted)
     resumed = sweep(config)
-    assert len(calls) == 6 - 2 and resumed["resumed_points"] == 2
+    assert len(calls) == 6 - 2 and resumed.resumed_points == 2
     assert same(resumed, reference)
 
 
@@ -184,14 +184,14 @@ def test_a_corrupt_point_file_is_run_again(tmp_path, caplog):
     files[1].write_text(json.dumps({"schema": "carbody.sweep-point/1", "key": "other"}))
     files[2].write_text("[1, 2]")
     again = sweep(config)
-    assert again["resumed_points"] == 3 and same(again, first)
+    assert again.resumed_points == 3 and same(again, first)
     assert "unreadable" in caplog.text and "does not match its name" in caplog.text
 
 
 def test_process_pool_equals_this_process_bit_for_bit(tmp_path):
     inline = sweep(config_of(FE, tmp_path / "a", workers=1))
     pool = sweep(config_of(FE, tmp_path / "b", workers=2))
-    assert pool["executor"] == "local (2 processes)" and same(pool, inline)
+    assert pool.executor == "local (2 processes)" and same(pool, inline)
 
 
 def test_command_writes_the_json(tmp_path, capsys):
@@ -202,7 +202,7 @@ def test_command_writes_the_json(tmp_path, capsys):
     out = tmp_path / "out.json"
     assert main(["sweep", str(path), "--json", str(out), "--workers", "1"]) == 0
     written = json.loads(out.read_text())
-    assert written["rms_centre_mps2"] == sweep(parse_config(data))["rms_centre_mps2"]
+    assert written["rms_centre_mps2"] == sweep(parse_config(data)).rms_centre_mps2
     assert "6 points" in capsys.readouterr().out
 
 
@@ -267,9 +267,9 @@ def test_ctrl_c_keeps_the_finished_points_and_the_rerun_completes(tmp_path, monk
     monkeypatch.setattr(sweep_module, "_point_task", counted)
     config = parse_config(data)
     result = sweep(config, workers=1)
-    assert len(calls) == 12 - saved and result["resumed_points"] == saved
+    assert len(calls) == 12 - saved and result.resumed_points == saved
     last = sweep_configs(config)[-1]
-    assert result["points"][-1]["rms_mps2"] == device_ride(last, "SAT").rms_mps2
+    assert result.points[-1]["rms_mps2"] == device_ride(last, "SAT").rms_mps2
     assert same(result, sweep(config_of(data, tmp_path / "reference", workers=1)))
 
 

@@ -57,16 +57,16 @@ def centre_rms_by_pem(config, parameters):
 def test_tuned_designs_are_no_worse_than_the_papers(tuned):
     _, result = tuned
     for name in ("PT", "PIB"):
-        objective = result["devices"][name]["objective"]
+        objective = result.devices[name]["objective"]
         assert objective["tuned"] <= objective["paper"], name
     # the PT has no inerter to tune
-    assert result["devices"]["PT"]["parameters"]["inertance"] == 0.0
+    assert result.devices["PT"]["parameters"]["inertance"] == 0.0
 
 
 @pytest.mark.parametrize("name", ["PT", "PIB"])
 def test_reported_objectives_equal_an_independent_pem_evaluation(tuned, name):
     config, result = tuned
-    design = result["devices"][name]
+    design = result.devices[name]
     # the same integral of the same spectra, assembled two ways: rounding only
     for which in ("paper", "tuned"):
         parameters = design["parameters" if which == "tuned" else "paper_parameters"]
@@ -105,7 +105,7 @@ def test_an_unknown_device_is_refused(tmp_path, capsys):
 
 def test_only_the_named_parameters_are_searched():
     config = parse_config({**SMALL, "tuning": {"parameters": ["damping"]}})
-    pib = tune_study(config, ["PIB"])["devices"]["PIB"]
+    pib = tune_study(config, ["PIB"]).devices["PIB"]
     assert pib["parameters"]["stiffness"] == pib["paper_parameters"]["stiffness"]
     assert pib["parameters"]["inertance"] == pib["paper_parameters"]["inertance"]
     assert pib["objective"]["tuned"] <= pib["objective"]["paper"]
@@ -120,7 +120,7 @@ def test_a_pt_inerter_is_refused(capsys, tmp_path):
 
 def test_lqr_weights_are_tuned_per_speed_for_eq37(tmp_path):
     config = parse_config({**SMALL, "tuning": {"objective": "eq37"}})
-    saib = tune_study(config, ["SAIB"])["devices"]["SAIB"]
+    saib = tune_study(config, ["SAIB"]).devices["SAIB"]
     assert list(saib["weights"]) == ["200", "350"]
     # the search starts from the paper's weights: never worse than them (eq. (37), per speed)
     for paper, tuned in zip(saib["objective"]["paper"], saib["objective"]["tuned"], strict=True):
@@ -130,7 +130,7 @@ def test_lqr_weights_are_tuned_per_speed_for_eq37(tmp_path):
 def test_lqr_weights_tuned_for_the_centre_rms_equal_an_independent_ride():
     # SAT on the PT tuned in the same study; the objective per speed is the centre RMS
     config = parse_config(SMALL)
-    result = tune_study(config, ["PT", "SAT"])["devices"]
+    result = tune_study(config, ["PT", "SAT"]).devices
     sat, pt = result["SAT"], result["PT"]
     assert sat["objective_kind"] == "rms_centre"
     assert sat["base_parameters"] == pt["parameters"]
@@ -181,8 +181,8 @@ def test_controllers_tuned_side_by_side_equal_those_tuned_alone():
     # SAT and SAIB run in two processes when both are asked for; each search is one BLAS
     # thread either way, so the designs are the same to the bit
     config = parse_config(SMALL)
-    both = tune_study(config, ["SAT", "SAIB"])["devices"]
+    both = tune_study(config, ["SAT", "SAIB"]).devices
     for name in ("SAT", "SAIB"):
-        alone = tune_study(config, [name])["devices"][name]
+        alone = tune_study(config, [name]).devices[name]
         assert both[name]["weights"] == alone["weights"], name
         assert both[name]["objective"] == alone["objective"], name

@@ -4,11 +4,49 @@
 body reduced once where ``vehicle.carbody.modes: fe``); :func:`format_comfort` prints it.
 """
 
+import dataclasses
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..config import source_label
 
-__all__ = ["comfort_summary", "format_comfort"]
+__all__ = ["SCHEMA", "RideSummary", "comfort_summary", "format_comfort"]
+
+SCHEMA = "carbody.ride/1"
+
+
+@dataclass(frozen=True)
+class RideSummary:
+    """The ride of the configured vehicle per speed; :meth:`to_json` is ``carbody ride``'s JSON.
+
+    Attributes
+    ----------
+    source, carbody_modes, convention, spectrum : str
+    speeds_kmh : list of float, km/h
+    points : list of dict
+        ``name`` and ``x`` (m) of the body centre and each bogie.
+    rms_mps2, sperling, comfort_nmv : list of list of float
+        Speed x point: vertical acceleration RMS (m/s^2), Sperling index, EN 12299 comfort.
+    modes : list of dict
+        The carbody's elastic modes in the vehicle: ``frequency_hz``, ``damping_ratio``,
+        ``label``.
+    """
+
+    source: str
+    carbody_modes: str
+    convention: str
+    spectrum: str
+    speeds_kmh: list
+    points: list
+    rms_mps2: list
+    sperling: list
+    comfort_nmv: list
+    modes: list
+
+    def to_json(self):
+        """The summary as the ``carbody.ride/1`` document."""
+        return {"schema": SCHEMA, **dataclasses.asdict(self)}
 
 
 def comfort_summary(config):
@@ -23,9 +61,7 @@ def comfort_summary(config):
 
     Returns
     -------
-    dict
-        JSON-ready: ``speeds_kmh``, ``points`` (names and x), ``rms_mps2``, ``sperling``,
-        ``comfort_nmv`` (speed x point), the carbody's modes.
+    RideSummary
     """
     from ..models.reduced_body import fe_reduced_body
     from ..models.vehicle import build_vehicle
@@ -34,29 +70,27 @@ def comfort_summary(config):
     reduced = fe_reduced_body(config) if config.vehicle.carbody.modes == "fe" else None
     body = build_vehicle(config, reduced=reduced).carbody
     ride = device_ride(config, "configured", reduced=reduced)
-    return {
-        "schema": "carbody.ride/1", "source": source_label(config.source),
-        "carbody_modes": config.vehicle.carbody.modes, "convention": config.response.convention,
-        "spectrum": config.track.spectrum,
-        **{k: getattr(ride, k)
-           for k in ("speeds_kmh", "points", "rms_mps2", "sperling", "comfort_nmv")},
-        "modes": [{"frequency_hz": float(w / (2 * np.pi)), "damping_ratio": float(z),
-                   "label": str(label)} for w, z, label in
-                  zip(body.omega, body.damping_ratios, body.labels or [""] * body.n_modes,
-                      strict=True)],
-    }
+    return RideSummary(
+        source=source_label(config.source), carbody_modes=config.vehicle.carbody.modes,
+        convention=config.response.convention, spectrum=config.track.spectrum,
+        speeds_kmh=ride.speeds_kmh, points=ride.points, rms_mps2=ride.rms_mps2,
+        sperling=ride.sperling, comfort_nmv=ride.comfort_nmv,
+        modes=[{"frequency_hz": float(w / (2 * np.pi)), "damping_ratio": float(z),
+                "label": str(label)} for w, z, label in
+               zip(body.omega, body.damping_ratios, body.labels or [""] * body.n_modes,
+                   strict=True)])
 
 
 def format_comfort(summary):
     """Plain-text table of :func:`comfort_summary`."""
-    names = [p["name"] for p in summary["points"]]
-    lines = [f"Ride on {summary['spectrum']} ({summary['convention']} convention), carbody "
-             f"modes: {summary['carbody_modes']} ({len(summary['modes'])} elastic)",
+    names = [p["name"] for p in summary.points]
+    lines = [f"Ride on {summary.spectrum} ({summary.convention} convention), carbody "
+             f"modes: {summary.carbody_modes} ({len(summary.modes)} elastic)",
              f"{'km/h':>6}  " + "  ".join(f"{'RMS ' + n:>18}" for n in names) + "  "
              + "  ".join(f"{'Wz ' + n:>16}" for n in names)]
-    for k, v in enumerate(summary["speeds_kmh"]):
-        rms = "  ".join(f"{a:18.4f}" for a in summary["rms_mps2"][k])
-        wz = "  ".join(f"{w:16.3f}" for w in summary["sperling"][k])
+    for k, v in enumerate(summary.speeds_kmh):
+        rms = "  ".join(f"{a:18.4f}" for a in summary.rms_mps2[k])
+        wz = "  ".join(f"{w:16.3f}" for w in summary.sperling[k])
         lines.append(f"{v:6.0f}  {rms}  {wz}")
     lines.append("RMS vertical acceleration in m/s^2; Wz: Sperling ride index")
     return "\n".join(lines)

@@ -21,142 +21,72 @@ import dataclasses
 import hashlib
 import json
 import logging
-import re
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 from .. import __version__
-from ..config import ConfigError, config_to_dict, load_config, parse_config, source_label
+from ..config import ConfigError, config_to_dict, load_config, source_label
 from ..config.schema import did_you_mean
-from ..config.study import SPECS
 from ..errors import UserError
 from ..files import write_json_atomic
 from ..models.cache import body_digest, cached_reduced_body
 from ..models.vehicle import build_vehicle
 from .device_variants import VARIANTS, device_ride
 from .executor import executor
+from .swept_key import path_tokens, resolve_path, set_value, sweep_configs
 
-__all__ = ["SCHEMA", "resolve_path", "sweep", "sweep_command", "sweep_configs", "sweep_folder"]
+__all__ = ["SCHEMA", "SweepResult", "resolve_path", "sweep", "sweep_command", "sweep_configs",
+           "sweep_folder"]
 
 SCHEMA = "carbody.sweep/1"
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """One parameter's values x device variants x speeds; :meth:`to_json` is docs/sweeps.md's.
+
+    Attributes
+    ----------
+    source : str
+    path : str
+        The key path swept.
+    values : list of float
+    devices : list of str
+    speeds_kmh : list of float, km/h
+    points : list of dict
+        Value-major: each ``value``, ``key`` (its file) and the whole
+        :meth:`studies.analyses.device_variants.DeviceRide.to_json` of that point.
+    rms_centre_mps2, sperling_centre : list
+        Value x device x speed at the body centre; None where a design failed.
+    errors : list
+        Value x device x speed.
+    executor : str
+        Where the points ran.
+    seconds : dict of str to float
+    resumed_points : int
+        Points read back from an earlier, interrupted run.
+    """
+
+    source: str
+    path: str
+    values: list
+    devices: list
+    speeds_kmh: list
+    points: list
+    rms_centre_mps2: list
+    sperling_centre: list
+    errors: list
+    executor: str
+    seconds: dict
+    resumed_points: int
+
+    def to_json(self):
+        """The sweep as the ``carbody.sweep/1`` document."""
+        return {"schema": SCHEMA, **dataclasses.asdict(self)}
 POINT_SCHEMA = "carbody.sweep-point/1"
 NEEDS_DEVICE = ("PT", "PIB", "SAT", "SAIB")
 log = logging.getLogger(__name__)
-_TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)$")
-
-
-# ---------------------------------------------------------------- the swept key
-def _tokens(path):
-    """``"vehicle.devices[0].x"`` -> ``["vehicle", "devices", 0, "x"]``."""
-    tokens = []
-    for part in path.split("."):
-        match = _TOKEN.match(part)
-        if not match:
-            raise ConfigError(f"sweep.path: cannot read {path!r}; write keys separated by dots "
-                              "and list indices in brackets, e.g. vehicle.devices[0].inertance")
-        tokens.append(match.group(1))
-        tokens += [int(i) for i in re.findall(r"\[(\d+)\]", match.group(2))]
-    return tokens
-
-
-def resolve_path(config, path):
-    """Check that ``path`` names a number in ``config``; return its kind, ``"float"`` or ``"int"``.
-
-    Raises
-    ------
-    ConfigError
-        Naming the path and what exists where it fails.
-    """
-    obj, kind, trail = config, type(config), ""
-    for token in _tokens(path):
-        here = trail or "the config"
-        if isinstance(token, int):
-            if not isinstance(obj, tuple):
-                raise ConfigError(f"sweep.path: {path!r}: {here} is not a list, got "
-                                  f"{_short(obj)}")
-            if token >= len(obj):
-                raise ConfigError(f"sweep.path: {path!r}: {here} has {len(obj)} entries "
-                                  f"(indices 0 to {len(obj) - 1}), got [{token}]")
-            obj, kind = obj[token], kind[1] if isinstance(kind, tuple) else "float"
-            trail += f"[{token}]"
-            continue
-        if obj is None:
-            raise ConfigError(f"sweep.path: {path!r}: {here} is not set (null); give it in the "
-                              "config to sweep a key inside it")
-        if not dataclasses.is_dataclass(obj):
-            raise ConfigError(f"sweep.path: {path!r}: {here} is {_short(obj)}, it has no key "
-                              f"{token!r}")
-        specs = {s.name: s for s in SPECS[type(obj)]}
-        if token not in specs:
-            raise ConfigError(f"sweep.path: {path!r}: {here} has no key {token!r}; "
-                              f"{did_you_mean(token, list(specs))}keys there: "
-                              f"{', '.join(specs)}")
-        obj, kind = getattr(obj, token), specs[token].kind
-        trail = f"{trail}.{token}" if trail else token
-    if kind not in ("float", "int"):
-        inside = ""
-        if dataclasses.is_dataclass(obj):
-            inside = "; numbers in it: " + ", ".join(
-                s.name for s in SPECS[type(obj)] if s.kind in ("float", "int"))
-        raise ConfigError(f"sweep.path: {path!r} is not a number, it holds {_short(obj)}{inside}")
-    if trail.startswith("sweep."):
-        raise ConfigError(f"sweep.path: {path!r} is a key of the sweep itself; sweep a key of "
-                          "carbody, analysis, vehicle, track or response")
-    if trail.startswith("track.speeds_kmh"):
-        raise ConfigError("sweep.path: track.speeds_kmh are the speeds of every point; sweep "
-                          "another key")
-    return kind
-
-
-def _short(obj):
-    if dataclasses.is_dataclass(obj):
-        return f"a mapping ({type(obj).__name__})"
-    text = repr(list(obj) if isinstance(obj, tuple) else obj)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def _set(data, tokens, value):
-    for token in tokens[:-1]:
-        data = data[token]
-    data[tokens[-1]] = value
-
-
-def sweep_configs(config):
-    """The config of every value of ``config.sweep``, each validated.
-
-    Returns
-    -------
-    list of studies.config.Config
-        One per ``sweep.values``, in order, with ``sweep`` reset to its defaults.
-
-    Raises
-    ------
-    ConfigError
-        No ``sweep:`` section, a bad path, a value the swept key does not accept.
-    """
-    s = config.sweep
-    if s.path is None and s.values is None:
-        raise ConfigError(f"sweep: {config.source} has no sweep section; add e.g. sweep: "
-                          "{path: vehicle.devices[0].inertance, values: [0, 1000, 2000]} "
-                          "(docs/sweeps.md)")
-    for key in ("path", "values"):
-        if getattr(s, key) is None:
-            raise ConfigError(f"sweep.{key}: required key is missing (docs/sweeps.md)")
-    kind = resolve_path(config, s.path)
-    tokens = _tokens(s.path)
-    base = config_to_dict(config)
-    base.pop("sweep")
-    configs = []
-    for i, value in enumerate(s.values):
-        if kind == "int" and not float(value).is_integer():
-            raise ConfigError(f"sweep.values[{i}]: {s.path} is an integer, got {value!r}")
-        data = json.loads(json.dumps(base))
-        _set(data, tokens, int(value) if kind == "int" else float(value))
-        try:
-            configs.append(parse_config(data, source=config.source))
-        except ConfigError as e:
-            raise ConfigError(f"sweep.values[{i}] = {value!r}: {e}") from None
-    return configs
 
 
 def _check_devices(config, devices):
@@ -233,7 +163,7 @@ def sweep_folder(config, cache_dir=None):
     """
     base = config_to_dict(config)
     base.pop("sweep")
-    _set(base, _tokens(config.sweep.path), None)
+    set_value(base, path_tokens(config.sweep.path), None)
     cache = Path(cache_dir or config.sweep.cache_dir)
     return cache / "sweeps" / _digest({"path": config.sweep.path, "config": base})[:16]
 
@@ -263,12 +193,7 @@ def sweep(config, kind=None, scheduler=None, workers=None, cache_dir=None, progr
 
     Returns
     -------
-    dict
-        JSON-ready: ``path``, ``values``, ``devices``, ``speeds_kmh``, ``points`` (value-major,
-        each ``value``, ``device``, ``key`` and the
-        :func:`studies.analyses.device_variants.device_ride` dict), ``rms_centre_mps2``,
-        ``sperling_centre`` and ``errors`` (value x device x speed, null where a design failed),
-        ``executor``, ``seconds`` and ``resumed_points``.
+    SweepResult
     """
     start = time.perf_counter()
     s = config.sweep
@@ -352,11 +277,11 @@ def _assemble(config, keys, results, description, seconds, resumed):
         rms.append([_centre(r, "rms_mps2") for r in rows])
         sperling.append([_centre(r, "sperling") for r in rows])
         errors.append([list(r["errors"]) for r in rows])
-    return {"schema": SCHEMA, "source": source_label(config.source), "path": s.path,
-            "values": list(s.values), "devices": list(s.devices),
-            "speeds_kmh": [float(v) for v in config.track.speeds_kmh], "points": points,
-            "rms_centre_mps2": rms, "sperling_centre": sperling, "errors": errors,
-            "executor": description, "seconds": seconds, "resumed_points": resumed}
+    return SweepResult(source=source_label(config.source), path=s.path, values=list(s.values),
+                       devices=list(s.devices),
+                       speeds_kmh=[float(v) for v in config.track.speeds_kmh], points=points,
+                       rms_centre_mps2=rms, sperling_centre=sperling, errors=errors,
+                       executor=description, seconds=seconds, resumed_points=resumed)
 
 
 # ---------------------------------------------------------------- command line
@@ -373,11 +298,11 @@ def sweep_command(args):
               "command again to resume", flush=True)
         raise SystemExit(130) from None
     try:
-        write_json_atomic(args.json, result)
+        write_json_atomic(args.json, result.to_json())
     except OSError as e:
         raise UserError(f"cannot write {str(args.json)!r}: {e.strerror or e}") from e
-    n = len(result["points"])
-    print(f"{n} points ({len(result['values'])} values x {len(result['devices'])} devices) x "
-          f"{len(result['speeds_kmh'])} speeds, {result['resumed_points']} resumed, in "
-          f"{result['seconds']['total']:.1f} s on {result['executor']}")
+    n = len(result.points)
+    print(f"{n} points ({len(result.values)} values x {len(result.devices)} devices) x "
+          f"{len(result.speeds_kmh)} speeds, {result.resumed_points} resumed, in "
+          f"{result.seconds['total']:.1f} s on {result.executor}")
     print(f"wrote {args.json}")

@@ -23,6 +23,7 @@ the other (studies.run.run_designs).
 import dataclasses
 import os
 import time
+from dataclasses import dataclass
 
 from coupling.device_tuning import DeviceObjective, device_response, tune_passive
 from coupling.state_space import (
@@ -42,10 +43,44 @@ from .device_systems import output_points, paper_weights, variant_device
 from .executor import executor
 from .ride import track_inputs
 
-__all__ = ["SCHEMA", "PASSIVE", "lqr_options", "paper_designs", "passive_design", "tune_study",
-           "tune_command"]
+__all__ = ["SCHEMA", "PASSIVE", "TuneResult", "lqr_options", "paper_designs", "passive_design",
+           "tune_study", "tune_command"]
 
 SCHEMA = "carbody.tune/1"
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    """The designs of :func:`tune_study`; :meth:`to_json` is the JSON of the module doc.
+
+    Attributes
+    ----------
+    source : str
+        The configuration's label.
+    objective : str
+        What was minimised (``tuning.objective`` or the override).
+    over_speeds : str
+        How the passive objective combines the speeds (``mean`` or ``max``).
+    speeds_kmh : list of float, km/h
+        The speeds of the passive tuning.
+    convention, spectrum : str
+    devices : dict of str to dict
+        Per variant its design, as :func:`studies.analyses.device_variants.device_ride` takes
+        it (``parameters`` or ``weights`` with ``base_parameters``, the paper's values and the
+        objective before and after).
+    """
+
+    source: str
+    objective: str
+    over_speeds: str
+    speeds_kmh: list
+    convention: str
+    spectrum: str
+    devices: dict
+
+    def to_json(self):
+        """The designs as the ``carbody.tune/1`` document."""
+        return {"schema": SCHEMA, **dataclasses.asdict(self)}
 PASSIVE = {"PT": ("stiffness", "damping"), "PIB": ("stiffness", "damping", "inertance")}
 DEFAULT_CONFIG = "wang2022_shell"
 
@@ -157,7 +192,7 @@ def _parameters(device):
 
 
 def tune_study(config, devices=None, objective=None, reduced=None, lqr_speeds_kmh=None):
-    """Every requested variant tuned on the configured vehicle; the JSON of the module doc.
+    """Every requested variant tuned on the configured vehicle.
 
     SAT and SAIB get LQR weights per speed (:func:`studies.analyses.controller_tuning.tune_lqr`) for
     the same objective, on the PT or PIB tuned in the same study (else the paper's); the LQG its
@@ -177,6 +212,10 @@ def tune_study(config, devices=None, objective=None, reduced=None, lqr_speeds_km
     lqr_speeds_kmh : sequence of float, km/h, optional
         Speeds of the LQR weights; default those of the passive tuning (``tuning.speeds_kmh``
         or ``track.speeds_kmh``).
+
+    Returns
+    -------
+    TuneResult
     """
     devices = list(devices or config.tuning.devices)
     unknown = [d for d in devices if d not in TUNABLE]
@@ -205,10 +244,10 @@ def tune_study(config, devices=None, objective=None, reduced=None, lqr_speeds_km
         futures = [ex.submit(_controller_design, task) for task in tasks]
         for task, future in zip(tasks, futures, strict=True):
             designs[task[1]] = future.result()
-    return {"schema": SCHEMA, "source": source_label(config.source), "objective": kind,
-            "over_speeds": config.tuning.over_speeds, "speeds_kmh": _speeds(config),
-            "convention": config.response.convention, "spectrum": config.track.spectrum,
-            "devices": {name: designs[name] for name in devices}}
+    return TuneResult(source=source_label(config.source), objective=kind,
+                      over_speeds=config.tuning.over_speeds, speeds_kmh=_speeds(config),
+                      convention=config.response.convention, spectrum=config.track.spectrum,
+                      devices={name: designs[name] for name in devices})
 
 
 def paper_designs(config, devices=TUNABLE, speeds_kmh=None):
@@ -237,9 +276,9 @@ def _number(value):
 
 def format_designs(result):
     """Plain-text table of :func:`tune_study`'s passive designs."""
-    lines = [f"Device designs for {result['source']}: objective {result['objective']} "
-             f"({result['over_speeds']} over {len(result['speeds_kmh'])} speeds)"]
-    for name, design in result["devices"].items():
+    lines = [f"Device designs for {result.source}: objective {result.objective} "
+             f"({result.over_speeds} over {len(result.speeds_kmh)} speeds)"]
+    for name, design in result.devices.items():
         value = design["objective"]
         if "parameters" in design:
             p, q = design["parameters"], design["paper_parameters"]
@@ -249,7 +288,7 @@ def format_designs(result):
                          f"{value['paper']:.4g} -> {value['tuned']:.4g}")
         else:
             pairs = [f"{kmh:g} km/h {_number(a)} -> {_number(b)}" for kmh, a, b in
-                     zip(result["speeds_kmh"], value["paper"], value["tuned"], strict=True)]
+                     zip(result.speeds_kmh, value["paper"], value["tuned"], strict=True)]
             what = "LQG weights" if name == "LQG" else "LQR weights"
             lines.append(f"{name}: {what} per speed; {design['objective_kind']} "
                          + ", ".join(pairs))
@@ -266,7 +305,7 @@ def tune_command(args):
             config.tuning, objective=args.objective))
     result = tune_study(config, args.device, args.objective)
     try:
-        write_json_atomic(args.json, result)
+        write_json_atomic(args.json, result.to_json())
     except OSError as e:
         raise UserError(f"cannot write {args.json!r}: {e.strerror or e}") from e
     print(format_designs(result))
