@@ -21,6 +21,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 __all__ = [
+    "METHODS",
     "Modes",
     "free_free_modes",
     "mass_orthonormalise",
@@ -49,7 +50,7 @@ class Modes:
     labels : tuple of str
         One label per elastic mode, e.g. ``"1st vertical bending"``; empty if not labelled.
     solver : str
-        The sparse factorisation used: ``"cholmod"`` or ``"superlu"``.
+        The sparse factorisation used: ``"cholmod"``, ``"pardiso"`` or ``"superlu"``.
     rigid_body_residual : float
         ``|K R| / (|K| |R|)`` of the given rigid-body modes (numerically zero).
     """
@@ -104,7 +105,7 @@ def _fix_signs(shapes):
     return shapes * np.where(signs == 0.0, 1.0, signs)
 
 
-SOLVERS = ("auto", "cholmod", "superlu")
+SOLVERS = ("auto", "cholmod", "pardiso", "superlu")
 
 
 def _single_threaded_blas():
@@ -127,13 +128,16 @@ def shift_invert_solver(A, solver="auto"):
     Parameters
     ----------
     A : (n, n) sparse
-    solver : {"auto", "cholmod", "superlu"}
-        ``auto`` takes CHOLMOD when scikit-sparse is installed.
+    solver : {"auto", "cholmod", "pardiso", "superlu"}
+        ``cholmod``: CHOLMOD's supernodal Cholesky (scikit-sparse, the ``fast`` extra);
+        ``pardiso``: MKL PARDISO's symmetric positive definite factorisation (pypardiso, the
+        ``pardiso`` extra: wheels only, x86-64); ``superlu``: scipy's SuperLU in symmetric mode.
+        ``auto`` takes the first of these that is installed.
 
     Returns
     -------
     solve : callable
-        ``solve(b) -> x`` with ``A x = b``.
+        ``solve(b) -> x`` with ``A x = b``; ``b`` of shape (n,) or (n, k).
     name : str
     """
     if solver not in SOLVERS:
@@ -150,6 +154,15 @@ def shift_invert_solver(A, solver="auto"):
         else:
             factor = cholesky(sp.csc_matrix(A))
             return factor, "cholmod"
+    if solver in ("auto", "pardiso"):
+        try:
+            import pypardiso
+        except ImportError:
+            if solver == "pardiso":
+                raise ValueError("solver 'pardiso' needs pypardiso: pip install "
+                                 "'carbody[pardiso]' (x86-64)") from None
+        else:
+            return _pardiso_solve(pypardiso, A), "pardiso"
     lu = spla.splu(
         sp.csc_array(A),
         permc_spec="MMD_AT_PLUS_A",
@@ -157,6 +170,24 @@ def shift_invert_solver(A, solver="auto"):
         options={"SymmetricMode": True},
     )
     return lu.solve, "superlu"
+
+
+def _pardiso_solve(pypardiso, A):
+    """PARDISO's real symmetric positive definite factor (mtype 2) of the upper triangle.
+
+    ``iparm[0] = 1``: the parameters are the ones given, not MKL's defaults of the day (with
+    MKL 2025's defaults wrong solutions have been reported).
+    """
+    pardiso = pypardiso.PyPardisoSolver(mtype=2)
+    pardiso.set_iparm(1, 1)
+    upper = sp.triu(sp.csr_matrix(A), format="csr")
+    upper.sort_indices()
+    pardiso.factorize(upper)
+
+    def solve(b):
+        return pardiso.solve(upper, np.asarray(b, float))
+
+    return solve
 
 
 BYTES_PER_DOF = 6000  # measured peak of a shell solve: 5.0-5.8 GB at 1.0-1.14M DOF
@@ -176,8 +207,11 @@ def _check_memory(n_dof):
                     n_dof, need / 1e9, available / 1e9)
 
 
+METHODS = ("arpack", "block")
+
+
 def free_free_modes(K, M, rigid_body_modes, n_modes=20, shift=DEFAULT_SHIFT, seed=0,
-                    solver="auto"):
+                    solver="auto", method="arpack", block_size=12):
     """Rigid-body and lowest elastic modes of an unconstrained body.
 
     Parameters
@@ -194,8 +228,14 @@ def free_free_modes(K, M, rigid_body_modes, n_modes=20, shift=DEFAULT_SHIFT, see
         Negative shift of the shift-invert iteration.
     seed : int
         Seed of the Lanczos starting vector (results are reproducible).
-    solver : {"auto", "cholmod", "superlu"}
+    solver : {"auto", "cholmod", "pardiso", "superlu"}
         Factorisation of ``K - shift M``, see :func:`shift_invert_solver`.
+    method : {"arpack", "block"}
+        ``arpack``: ARPACK's shift-invert Lanczos, one right-hand side per solve; ``block``:
+        block shift-invert Lanczos (:func:`fem.block_lanczos.block_lanczos`), ``block_size``
+        right-hand sides per solve.
+    block_size : int
+        Vectors per block of the ``block`` method (at least the largest multiplicity).
 
     Returns
     -------
@@ -208,6 +248,8 @@ def free_free_modes(K, M, rigid_body_modes, n_modes=20, shift=DEFAULT_SHIFT, see
     """
     if shift >= 0.0:
         raise ValueError(f"shift must be negative (K is singular), got {shift}")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     n_dof = K.shape[0]
     most = n_dof - rigid_body_modes.shape[1] - 1
     if not 1 <= n_modes <= most:
@@ -228,11 +270,20 @@ def free_free_modes(K, M, rigid_body_modes, n_modes=20, shift=DEFAULT_SHIFT, see
 
     _check_memory(n_dof)
     solve, name = shift_invert_solver(K - shift * M, solver)
-    op = spla.LinearOperator((n_dof, n_dof), matvec=lambda v: deflate(solve(v)), dtype=float)
-    v0 = deflate(np.random.default_rng(seed).standard_normal(n_dof))
-    with _single_threaded_blas():
-        omega2, shapes = spla.eigsh(K, k=n_modes, M=M, sigma=shift, which="LM", OPinv=op,
-                                    v0=v0)
+    if method == "block":
+        from .block_lanczos import block_lanczos
+
+        found = block_lanczos(K, M, solve, n_modes, shift, deflation=R,
+                              block_size=min(block_size, (n_dof - R.shape[1]) // 4 or 1),
+                              seed=seed)
+        omega2, shapes = found.eigenvalues, found.vectors
+    else:
+        op = spla.LinearOperator((n_dof, n_dof), matvec=lambda v: deflate(solve(v)),
+                                 dtype=float)
+        v0 = deflate(np.random.default_rng(seed).standard_normal(n_dof))
+        with _single_threaded_blas():
+            omega2, shapes = spla.eigsh(K, k=n_modes, M=M, sigma=shift, which="LM", OPinv=op,
+                                        v0=v0)
     order = np.argsort(omega2)
     omega2, shapes = omega2[order], shapes[:, order]
     shapes = shapes / np.sqrt(np.einsum("ij,ij->j", shapes, M @ shapes))

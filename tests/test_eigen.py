@@ -119,6 +119,16 @@ def test_cholmod_and_superlu_give_the_same_modes(small_beam):
     assert_allclose(a.omega, b.omega, rtol=1e-11)
 
 
+def test_pardiso_and_superlu_give_the_same_modes(small_beam):
+    pytest.importorskip("pypardiso", reason="pypardiso (the 'pardiso' extra) not installed")
+    R = small_beam.rigid_body_modes()
+    a = free_free_modes(small_beam.K, small_beam.M, R, n_modes=8, solver="pardiso")
+    b = free_free_modes(small_beam.K, small_beam.M, R, n_modes=8, solver="superlu")
+    assert (a.solver, b.solver) == ("pardiso", "superlu")
+    # two factorisations of the same SPD matrix; converged Lanczos to 1e-12 on 246 DOF
+    assert_allclose(a.omega, b.omega, rtol=1e-11)
+
+
 def test_an_unknown_solver_is_refused(small_beam):
     with pytest.raises(ValueError, match="solver must be one of"):
         free_free_modes(small_beam.K, small_beam.M, small_beam.rigid_body_modes(), solver="mumps")
