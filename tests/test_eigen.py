@@ -109,22 +109,14 @@ def test_modal_mass_of_a_bending_mode_is_a_quarter_of_the_body_mass(solved):
     assert masses[first] == pytest.approx(26000.0 / 4, rel=1e-5)
 
 
-def test_cholmod_and_superlu_give_the_same_modes(small_beam):
-    pytest.importorskip("sksparse.cholmod", reason="scikit-sparse (the 'fast' extra) not installed")
+@pytest.mark.parametrize(("solver", "module", "extra"), [
+    ("cholmod", "sksparse.cholmod", "fast"), ("pardiso", "pypardiso", "pardiso")])
+def test_each_factorisation_gives_the_modes_of_superlu(small_beam, solver, module, extra):
+    pytest.importorskip(module, reason=f"{module} (the '{extra}' extra) not installed")
     R = small_beam.rigid_body_modes()
-    a = free_free_modes(small_beam.K, small_beam.M, R, n_modes=8, solver="cholmod")
+    a = free_free_modes(small_beam.K, small_beam.M, R, n_modes=8, solver=solver)
     b = free_free_modes(small_beam.K, small_beam.M, R, n_modes=8, solver="superlu")
-    assert (a.solver, b.solver) == ("cholmod", "superlu")
-    # two factorisations of the same SPD matrix; converged Lanczos to 1e-12 on 246 DOF
-    assert_allclose(a.omega, b.omega, rtol=1e-11)
-
-
-def test_pardiso_and_superlu_give_the_same_modes(small_beam):
-    pytest.importorskip("pypardiso", reason="pypardiso (the 'pardiso' extra) not installed")
-    R = small_beam.rigid_body_modes()
-    a = free_free_modes(small_beam.K, small_beam.M, R, n_modes=8, solver="pardiso")
-    b = free_free_modes(small_beam.K, small_beam.M, R, n_modes=8, solver="superlu")
-    assert (a.solver, b.solver) == ("pardiso", "superlu")
+    assert (a.solver, b.solver) == (solver, "superlu")
     # two factorisations of the same SPD matrix; converged Lanczos to 1e-12 on 246 DOF
     assert_allclose(a.omega, b.omega, rtol=1e-11)
 
