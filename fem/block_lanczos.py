@@ -81,8 +81,8 @@ def _orthonormalise(W, MW, M, Q, rng):
         W, MW = (W @ U)[:, keep] * scale, (MW @ U)[:, keep] * scale
         if not keep.all():
             fresh = rng.standard_normal((n, b - W.shape[1]))
+            basis = np.hstack([Q, W])
             for _ in range(2):
-                basis = np.hstack([Q, W])
                 fresh -= basis @ (basis.T @ (M @ fresh))
             Mfresh = M @ fresh
             d2, U2 = np.linalg.eigh(_symmetric(fresh.T @ Mfresh))
@@ -92,7 +92,7 @@ def _orthonormalise(W, MW, M, Q, rng):
             W, MW = full, Mfull
         if attempt == 0 and np.all(after > 0.5 * before):
             break
-        before = np.ones(b)
+        before, reference = np.ones(b), 1.0  # the first pass left unit M-norms
     return W, MW, C
 
 

@@ -25,8 +25,12 @@ from .carbody import PointMass, beam_carbody
 from .properties import BeamSection, ShellSection
 from .shell_mesh import ShellMesh
 
-__all__ = ["BeamDescription", "MeshDescription", "ShellDescription", "carbody_model",
-           "shell_total_mass"]
+__all__ = ["BeamDescription", "MeshDescription", "ShellDescription", "TotalMassError",
+           "carbody_model", "shell_total_mass"]
+
+
+class TotalMassError(ValueError):
+    """A shell body's ``total_mass`` below what its structure and equipment weigh."""
 
 
 @dataclass(frozen=True)
@@ -152,8 +156,8 @@ def _to_total_mass(d, mesh):
     structural = mass - d.nonstructural_mass_per_area * area
     nonstructural = (d.total_mass - structural) / area
     if nonstructural < 0:
-        raise ValueError(f"total_mass: the structure alone weighs {structural:.0f} kg, more "
-                         f"than {d.total_mass:.0f} kg")
+        raise TotalMassError(f"total_mass: the structure alone weighs {structural:.0f} kg, more "
+                             f"than {d.total_mass:.0f} kg")
     extra = nonstructural - d.nonstructural_mass_per_area
     return {g: dataclasses.replace(s, mass_per_area=s.mass_per_area + extra)
             for g, s in d.sections.items()}
@@ -172,8 +176,10 @@ def carbody_model(description):
 
     Raises
     ------
+    TotalMassError
+        A ``total_mass`` lighter than the structure and its equipment.
     ValueError
-        A ``total_mass`` lighter than the structure, or a description of no known kind.
+        A description of no known kind.
     """
     from .shell import patch_masses, shell_model
 

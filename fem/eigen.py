@@ -4,11 +4,13 @@ The six rigid-body modes are built from the geometry (:func:`fem.rigid_body.rigi
 checked to lie in the null space of K, and mass-orthonormalised. The elastic modes are the
 lowest eigenpairs of ``K phi = omega^2 M phi`` in the M-orthogonal complement of the rigid-body
 modes: ARPACK in shift-invert mode with a negative shift (K itself is singular) and the
-rigid-body components projected out of every iterate, so no Lanczos vector is spent on them.
+rigid-body components projected out of every iterate, so no Lanczos vector is spent on them,
+or the block shift-invert Lanczos of :mod:`fem.block_lanczos` (``method="block"``).
 ``K - shift M`` (symmetric positive definite) is factorised once: by CHOLMOD (scikit-sparse,
-the optional ``fast`` extra) when it is installed, else by SuperLU in symmetric mode (minimum
-degree on A^T + A, no pivoting), about half the time and memory of SuperLU's default
-unsymmetric ordering. On a 600k-DOF beam the CHOLMOD factor is 2x faster to build and its
+the optional ``fast`` extra) when it is installed, else by MKL PARDISO (pypardiso, the
+``pardiso`` extra) when that is, else by SuperLU in symmetric mode (minimum degree on
+A^T + A, no pivoting), about half the time and memory of SuperLU's default unsymmetric
+ordering. On a 600k-DOF beam the CHOLMOD factor is 2x faster to build and its
 solves 5x faster than SuperLU's (benchmarks/beam_modes.py).
 """
 

@@ -14,6 +14,7 @@ from fem.description import (
     BeamDescription,
     MeshDescription,
     ShellDescription,
+    TotalMassError,
     carbody_model,
     shell_total_mass,
 )
@@ -63,7 +64,7 @@ def test_shell_total_mass_adds_panels_and_equipment():
 
 
 def test_a_total_mass_below_the_structure_is_refused():
-    with pytest.raises(ValueError, match="total_mass: the structure alone weighs 1758 kg"):
+    with pytest.raises(TotalMassError, match="total_mass: the structure alone weighs 1758 kg"):
         carbody_model(_shell(total_mass=1000.0))
 
 

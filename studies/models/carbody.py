@@ -7,7 +7,7 @@ properties, shell panel sections, the imported mesh) into one frozen description
 
 import numpy as np
 
-from fem.description import BeamDescription, carbody_model
+from fem.description import BeamDescription, TotalMassError, carbody_model
 from fem.properties import BeamSection, thin_walled_box_inertias
 
 from ..config.carbody import PROPERTY_KEYS
@@ -103,7 +103,5 @@ def build_model(config):
     description = carbody_description(config)
     try:
         return carbody_model(description)
-    except ValueError as e:
-        if str(e).startswith("total_mass:"):
-            raise ConfigError(f"carbody.shell.{e}") from None
-        raise
+    except TotalMassError as e:
+        raise ConfigError(f"carbody.shell.{e}") from None
