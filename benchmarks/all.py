@@ -5,8 +5,8 @@ Usage::
     python benchmarks/all.py            # the quick cases (about 5 minutes on 2 cores)
     python benchmarks/all.py --full     # also the large ones of the per-subject scripts
 
-The machine line names the sparse factorisation the shell solves use: CHOLMOD when the
-``fast`` extra (scikit-sparse) is installed, else SuperLU (the plain ``pip install``).
+The machine line names the sparse factorisation the shell solves use: MKL PARDISO (the plain
+``pip install`` on x86-64), else CHOLMOD when the ``cholmod`` extra is installed, else SuperLU.
 
 The per-subject scripts beside this one measure each subject in depth (beam_modes.py,
 shell_solvers.py, shell_vs_calculix.py, vehicle.py, viewer.py, sweep.py); this one runs a
@@ -107,12 +107,10 @@ def machine():
     import numpy
     import scipy
 
-    try:
-        import sksparse  # noqa: F401
+    from fem.eigen import available_solver
 
-        route = "CHOLMOD (fast extra)"
-    except ImportError:
-        route = "SuperLU (plain install)"
+    route = {"pardiso": "MKL PARDISO", "cholmod": "CHOLMOD (cholmod extra)",
+             "superlu": "SuperLU (scipy alone)"}[available_solver()]
     return (f"{cpu}, {os.cpu_count()} cores, {memory:.0f} GiB, Python "
             f"{platform.python_version()}, numpy {numpy.__version__}, scipy {scipy.__version__}, "
             f"sparse factorisation {route}")

@@ -12,10 +12,12 @@ process's peak, and the relative residual of the 36-vector solve. Routes whose l
 installed are skipped with the reason:
 
 - ``superlu``: scipy's SuperLU in symmetric mode (minimum degree on A^T + A, no pivoting);
-- ``cholmod``: CHOLMOD through scikit-sparse (the ``fast`` extra, built against the system's
-  SuiteSparse and BLAS);
+- ``cholmod``: CHOLMOD through scikit-sparse (the ``cholmod`` extra, built against the
+  system's SuiteSparse and BLAS);
 - ``cholespy``: CHOLMOD in the cholespy wheel (its own reference BLAS);
-- ``pardiso``: MKL PARDISO through pypardiso (``mtype=2``, upper triangle).
+- ``pardiso``: MKL PARDISO through fem.pardiso (nested dissection, two-level factorisation);
+- ``pypardiso``: MKL PARDISO through pypardiso (``mtype=2``, upper triangle, ``iparm[0] = 1``
+  and the other parameters zero, as fem.pardiso did first), if installed.
 """
 
 import argparse
@@ -67,6 +69,9 @@ elif route == "superlu":
                    options={"SymmetricMode": True})
     solve = lu.solve
 elif route == "pardiso":
+    from fem.pardiso import PardisoCholesky
+    solve = PardisoCholesky(A)
+elif route == "pypardiso":
     import pypardiso
     pardiso = pypardiso.PyPardisoSolver(mtype=2)
     pardiso.set_iparm(1, 1)
@@ -103,7 +108,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=float, nargs="+", default=[0.25, 0.113])
     parser.add_argument("--routes", nargs="+",
-                        default=["superlu", "cholmod", "cholespy", "pardiso"])
+                        default=["superlu", "cholmod", "cholespy", "pardiso", "pypardiso"])
     args = parser.parse_args()
     print("| size m | DOF | route | factor s | solve 1 s | solve 12 s | solve 36 s | "
           "factor MB | peak MB | residual |")

@@ -163,12 +163,18 @@ def _to_total_mass(d, mesh):
             for g, s in d.sections.items()}
 
 
-def carbody_model(description):
+def carbody_model(description, n_modes=None, solver="auto"):
     """The FE model of a carbody description: one call from description to K and M.
 
     Parameters
     ----------
     description : BeamDescription, ShellDescription or MeshDescription
+    n_modes : int, optional
+        The elastic modes that will be computed. Given, a shell model whose free-free solve
+        (by ``solver``) would not fit in the memory available is refused after meshing,
+        before anything is assembled (:func:`fem.memory.check_solve_memory`).
+    solver : str
+        See :func:`fem.eigen.available_solver`.
 
     Returns
     -------
@@ -178,10 +184,19 @@ def carbody_model(description):
     ------
     TotalMassError
         A ``total_mass`` lighter than the structure and its equipment.
+    fem.memory.SolveMemoryError
+        With ``n_modes``: a shell model too large for the machine's memory.
     ValueError
         A description of no known kind.
     """
     from .shell import patch_masses, shell_model
+
+    def check_memory(mesh):
+        if n_modes is not None:
+            from .eigen import available_solver
+            from .memory import check_solve_memory
+
+            check_solve_memory(6 * len(mesh.nodes), available_solver(solver), n_modes)
 
     d = description
     if isinstance(d, BeamDescription):
@@ -189,10 +204,12 @@ def carbody_model(description):
                             point_masses=d.point_masses, station_x=d.station_x)
     if isinstance(d, ShellDescription):
         mesh = _shell_mesh(d)
+        check_memory(mesh)
         sections = d.sections if d.total_mass is None else _to_total_mass(d, mesh)
         equipment = patch_masses(mesh.nodes, d.point_masses) if d.point_masses else None
         return shell_model(mesh, sections, equipment, frame_section=d.frame_section)
     if isinstance(d, MeshDescription):
+        check_memory(d.mesh)
         equipment = patch_masses(d.mesh.nodes, d.point_masses) if d.point_masses else None
         return shell_model(d.mesh, d.sections, equipment)
     raise ValueError(f"not a carbody description: {type(d).__name__}")

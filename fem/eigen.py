@@ -6,12 +6,12 @@ lowest eigenpairs of ``K phi = omega^2 M phi`` in the M-orthogonal complement of
 modes: ARPACK in shift-invert mode with a negative shift (K itself is singular) and the
 rigid-body components projected out of every iterate, so no Lanczos vector is spent on them,
 or the block shift-invert Lanczos of :mod:`fem.block_lanczos` (``method="block"``).
-``K - shift M`` (symmetric positive definite) is factorised once: by CHOLMOD (scikit-sparse,
-the optional ``fast`` extra) when it is installed, else by MKL PARDISO (pypardiso, the
-``pardiso`` extra) when that is, else by SuperLU in symmetric mode (minimum degree on
-A^T + A, no pivoting), about half the time and memory of SuperLU's default unsymmetric
-ordering. On a 600k-DOF beam the CHOLMOD factor is 2x faster to build and its
-solves 5x faster than SuperLU's (benchmarks/beam_modes.py).
+``K - shift M`` (symmetric positive definite) is factorised once: by MKL PARDISO
+(:mod:`fem.pardiso`; the ``mkl`` wheel, a dependency on x86-64) when the MKL runtime is
+there, else by CHOLMOD (scikit-sparse, the optional ``cholmod`` extra) when that is, else by
+SuperLU in symmetric mode (minimum degree on A^T + A, no pivoting), about half the time and
+memory of SuperLU's default unsymmetric ordering. On the 400k-DOF shell body the whole solve
+takes 19 s with PARDISO, 32 s with CHOLMOD and 102 s with SuperLU (docs/validation.md).
 """
 
 import contextlib
@@ -22,8 +22,11 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .memory import check_solve_memory
+
 __all__ = [
     "METHODS",
+    "available_solver",
     "Modes",
     "free_free_modes",
     "mass_orthonormalise",
@@ -107,7 +110,7 @@ def _fix_signs(shapes):
     return shapes * np.where(signs == 0.0, 1.0, signs)
 
 
-SOLVERS = ("auto", "cholmod", "pardiso", "superlu")
+SOLVERS = ("auto", "pardiso", "cholmod", "superlu")
 
 
 def _single_threaded_blas():
@@ -124,17 +127,59 @@ def _single_threaded_blas():
     return threadpool_limits(limits=1, user_api="blas")
 
 
+def available_solver(solver="auto"):
+    """The factorisation a ``solver`` setting stands for on this installation.
+
+    Parameters
+    ----------
+    solver : {"auto", "pardiso", "cholmod", "superlu"}
+
+    Returns
+    -------
+    {"pardiso", "cholmod", "superlu"}
+        ``auto``: the first installed of these.
+
+    Raises
+    ------
+    ValueError
+        An unknown name, or a named solver that is not installed.
+    """
+    if solver not in SOLVERS:
+        raise ValueError(f"solver must be one of {SOLVERS}, got {solver!r}")
+    if solver in ("auto", "pardiso"):
+        from .pardiso import mkl_runtime
+
+        if mkl_runtime() is not None:
+            return "pardiso"
+        if solver == "pardiso":
+            raise ValueError("solver 'pardiso' needs the MKL runtime: pip install mkl "
+                             "(x86-64 Linux, Windows and macOS)")
+    if solver in ("auto", "cholmod"):
+        try:
+            import sksparse.cholmod  # noqa: F401
+        except ImportError:
+            if solver == "cholmod":
+                raise ValueError(
+                    "solver 'cholmod' needs scikit-sparse: pip install 'carbody[cholmod]' "
+                    "(and the system's SuiteSparse, e.g. Debian's libsuitesparse-dev)"
+                ) from None
+        else:
+            return "cholmod"
+    return "superlu"
+
+
 def shift_invert_solver(A, solver="auto"):
     """Factorise a sparse symmetric positive definite matrix once; return its solve.
 
     Parameters
     ----------
     A : (n, n) sparse
-    solver : {"auto", "cholmod", "pardiso", "superlu"}
-        ``cholmod``: CHOLMOD's supernodal Cholesky (scikit-sparse, the ``fast`` extra);
-        ``pardiso``: MKL PARDISO's symmetric positive definite factorisation (pypardiso, the
-        ``pardiso`` extra: wheels only, x86-64); ``superlu``: scipy's SuperLU in symmetric mode.
-        ``auto`` takes the first of these that is installed.
+    solver : {"auto", "pardiso", "cholmod", "superlu"}
+        ``pardiso``: MKL PARDISO's Cholesky (:class:`fem.pardiso.PardisoCholesky`; the ``mkl``
+        wheel, a dependency on x86-64 Linux and Windows); ``cholmod``: CHOLMOD's supernodal
+        Cholesky (scikit-sparse, the ``cholmod`` extra, built against the system's
+        SuiteSparse); ``superlu``: scipy's SuperLU in symmetric mode. ``auto`` takes the
+        first of these that is installed.
 
     Returns
     -------
@@ -142,29 +187,15 @@ def shift_invert_solver(A, solver="auto"):
         ``solve(b) -> x`` with ``A x = b``; ``b`` of shape (n,) or (n, k).
     name : str
     """
-    if solver not in SOLVERS:
-        raise ValueError(f"solver must be one of {SOLVERS}, got {solver!r}")
-    if solver in ("auto", "cholmod"):
-        try:
-            from sksparse.cholmod import cholesky
-        except ImportError:
-            if solver == "cholmod":
-                raise ValueError(
-                    "solver 'cholmod' needs scikit-sparse: pip install 'carbody[fast]' "
-                    "(and Debian's libsuitesparse-dev)"
-                ) from None
-        else:
-            factor = cholesky(sp.csc_matrix(A))
-            return factor, "cholmod"
-    if solver in ("auto", "pardiso"):
-        try:
-            import pypardiso
-        except ImportError:
-            if solver == "pardiso":
-                raise ValueError("solver 'pardiso' needs pypardiso: pip install "
-                                 "'carbody[pardiso]' (x86-64)") from None
-        else:
-            return _pardiso_solve(pypardiso, A), "pardiso"
+    name = available_solver(solver)
+    if name == "pardiso":
+        from .pardiso import PardisoCholesky
+
+        return PardisoCholesky(A), name
+    if name == "cholmod":
+        from sksparse.cholmod import cholesky
+
+        return cholesky(sp.csc_matrix(A)), name
     lu = spla.splu(
         sp.csc_array(A),
         permc_spec="MMD_AT_PLUS_A",
@@ -172,41 +203,6 @@ def shift_invert_solver(A, solver="auto"):
         options={"SymmetricMode": True},
     )
     return lu.solve, "superlu"
-
-
-def _pardiso_solve(pypardiso, A):
-    """PARDISO's real symmetric positive definite factor (mtype 2) of the upper triangle.
-
-    ``iparm[0] = 1``: the parameters are the ones given, not MKL's defaults of the day (with
-    MKL 2025's defaults wrong solutions have been reported).
-    """
-    pardiso = pypardiso.PyPardisoSolver(mtype=2)
-    pardiso.set_iparm(1, 1)
-    upper = sp.triu(sp.csr_matrix(A), format="csr")
-    upper.sort_indices()
-    pardiso.factorize(upper)
-
-    def solve(b):
-        return pardiso.solve(upper, np.asarray(b, float))
-
-    return solve
-
-
-BYTES_PER_DOF = 6000  # measured peak of a shell solve: 5.0-5.8 GB at 1.0-1.14M DOF
-
-
-def _check_memory(n_dof):
-    """Warn when the solve is likely to need more memory than the machine has free."""
-    try:
-        with open("/proc/meminfo") as f:
-            info = dict(line.split(":", 1) for line in f)
-        available = int(info["MemAvailable"].split()[0]) * 1024
-    except (OSError, KeyError, ValueError):
-        return
-    need = BYTES_PER_DOF * n_dof
-    if need > 0.8 * available:
-        log.warning("the eigen solve of %d DOF may need about %.1f GB, %.1f GB are free",
-                    n_dof, need / 1e9, available / 1e9)
 
 
 METHODS = ("arpack", "block")
@@ -230,7 +226,7 @@ def free_free_modes(K, M, rigid_body_modes, n_modes=20, shift=DEFAULT_SHIFT, see
         Negative shift of the shift-invert iteration.
     seed : int
         Seed of the Lanczos starting vector (results are reproducible).
-    solver : {"auto", "cholmod", "pardiso", "superlu"}
+    solver : {"auto", "pardiso", "cholmod", "superlu"}
         Factorisation of ``K - shift M``, see :func:`shift_invert_solver`.
     method : {"arpack", "block"}
         ``arpack``: ARPACK's shift-invert Lanczos, one right-hand side per solve; ``block``:
@@ -247,6 +243,8 @@ def free_free_modes(K, M, rigid_body_modes, n_modes=20, shift=DEFAULT_SHIFT, see
     ------
     ValueError
         If the rigid-body modes are not in the null space of K, or ``shift >= 0``.
+    fem.memory.SolveMemoryError
+        If the solve's estimated memory exceeds what the machine has available.
     """
     if shift >= 0.0:
         raise ValueError(f"shift must be negative (K is singular), got {shift}")
@@ -266,11 +264,12 @@ def free_free_modes(K, M, rigid_body_modes, n_modes=20, shift=DEFAULT_SHIFT, see
             f"{residual / scale:.1e} > 1e-10 (is the body constrained?)"
         )
     R = mass_orthonormalise(rigid_body_modes, M)
+    MR = M @ R  # (M R)^T v = R^T M v, without a product with M per Lanczos step
 
     def deflate(v):
-        return v - R @ (R.T @ (M @ v))
+        return v - R @ (MR.T @ v)
 
-    _check_memory(n_dof)
+    check_solve_memory(n_dof, available_solver(solver), n_modes)
     solve, name = shift_invert_solver(K - shift * M, solver)
     if method == "block":
         from .block_lanczos import block_lanczos

@@ -13,8 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from .assembly import assemble
-from .dofs import dof_map
+from .assembly import block_pattern, pattern_matrix, scatter_elements
 from .properties import ShellSection
 from .rigid_body import rigid_body_mass_properties, rigid_body_modes
 
@@ -110,6 +109,45 @@ def patch_masses(nodes, point_masses):
     return lumped
 
 
+_ASSEMBLY_BLOCK = 32768  # elements whose matrices are computed and scattered at a time
+
+
+def _element_kinds(mesh, nodes, sections, drilling, frame_section):
+    """The element kinds of a mesh: ``(connectivity, matrices)`` of each kind present.
+
+    ``matrices(part)`` gives K and M of the elements ``part`` (a slice), in the global frame.
+    """
+    from .shell_quad import shell_quad_matrices
+    from .shell_triangle import shell_triangle_matrices
+
+    kinds = []
+    for faces, groups, element in (
+        (mesh.quads, mesh.quad_groups, shell_quad_matrices),
+        (mesh.triangles, mesh.triangle_groups, shell_triangle_matrices),
+    ):
+        faces, groups = np.asarray(faces, int), np.asarray(groups, int)
+        if len(faces) == 0:
+            continue
+
+        def matrices(part, faces=faces, groups=groups, element=element):
+            section = group_sections(groups[part], sections, mesh.group_names)
+            return element(nodes[faces[part]], section, drilling=drilling)
+
+        kinds.append((faces, matrices))
+    beams = np.asarray(getattr(mesh, "beams", np.zeros((0, 2))), int).reshape(-1, 2)
+    if len(beams):
+        if frame_section is None:
+            raise ValueError(f"the mesh has {len(beams)} frame beams but no frame_section")
+        from .beam_euler_bernoulli import euler_bernoulli_matrices
+
+        def beam_matrices(part):
+            return euler_bernoulli_matrices(nodes[beams[part, 0]], nodes[beams[part, 1]],
+                                            np.array([1.0, 0.0, 0.0]), frame_section)
+
+        kinds.append((beams, beam_matrices))
+    return kinds
+
+
 def shell_model(mesh, sections, lumped_masses=None, drilling=1e-3, frame_section=None):
     """Assemble the stiffness and mass matrices of a shell mesh.
 
@@ -136,39 +174,17 @@ def shell_model(mesh, sections, lumped_masses=None, drilling=1e-3, frame_section
     -------
     ShellModel
     """
-    from .shell_quad import shell_quad_matrices
-    from .shell_triangle import shell_triangle_matrices
-
     nodes = np.asarray(mesh.nodes, float)
-    n_dof = 6 * len(nodes)
-    K = sp.csr_array((n_dof, n_dof))
-    M = sp.csr_array((n_dof, n_dof))
-    for faces, groups, element in (
-        (mesh.quads, mesh.quad_groups, shell_quad_matrices),
-        (mesh.triangles, mesh.triangle_groups, shell_triangle_matrices),
-    ):
-        faces = np.asarray(faces, int)
-        if len(faces) == 0:
-            continue
-        section = group_sections(groups, sections, mesh.group_names)
-        Ke, Me = element(nodes[faces], section, drilling=drilling)
-        dofs = dof_map(faces)
-        K = K + assemble(Ke, dofs, n_dof)
-        M = M + assemble(Me, dofs, n_dof)
-    beams = np.asarray(getattr(mesh, "beams", np.zeros((0, 2))), int).reshape(-1, 2)
-    if len(beams):
-        if frame_section is None:
-            raise ValueError(f"the mesh has {len(beams)} frame beams but no frame_section")
-        from .beam_euler_bernoulli import euler_bernoulli_matrices
-
-        Ke, Me = euler_bernoulli_matrices(nodes[beams[:, 0]], nodes[beams[:, 1]],
-                                          np.array([1.0, 0.0, 0.0]), frame_section)
-        dofs = dof_map(beams)
-        K = K + assemble(Ke, dofs, n_dof)
-        M = M + assemble(Me, dofs, n_dof)
+    kinds = _element_kinds(mesh, nodes, sections, drilling, frame_section)
+    pattern = block_pattern([connectivity for connectivity, _ in kinds], len(nodes))
+    K_data, M_data = np.zeros(len(pattern.indices)), np.zeros(len(pattern.indices))
+    for kind, (connectivity, matrices) in enumerate(kinds):
+        for start in range(0, len(connectivity), _ASSEMBLY_BLOCK):
+            Ke, Me = matrices(slice(start, start + _ASSEMBLY_BLOCK))
+            scatter_elements(pattern, kind, start, (Ke, Me), (K_data, M_data))
     if lumped_masses is not None:
-        m = np.zeros(n_dof)
-        for c in range(3):
-            m[c::6] = lumped_masses
-        M = M + sp.diags_array(m)
+        lumped = np.zeros((len(nodes), 6))
+        lumped[:, :3] = np.asarray(lumped_masses, float)[:, None]
+        M_data[pattern.diagonal] += lumped.ravel()
+    K, M = pattern_matrix(pattern, K_data), pattern_matrix(pattern, M_data)
     return ShellModel(mesh=mesh, K=sp.csr_array(K), M=sp.csr_array(M), sections=dict(sections))

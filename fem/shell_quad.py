@@ -111,7 +111,8 @@ def shell_quad_frames(xyz):
     xy : (n_e, 4, 2) float, m
         Projected corner coordinates in (e1, e2) about the corner centroid.
     h : (n_e, 4) float, m
-        Corner heights above the mean plane (``+h, -h, +h, -h``; zero for a flat quad).
+        Corner heights above the mean plane (``+h, -h, +h, -h``; zero for a flat quad, and
+        set to zero when below ``1e-12`` of the diagonals' geometric mean).
     """
     xyz = np.asarray(xyz, float)
     if xyz.ndim != 3 or xyz.shape[1:] != (4, 3):
@@ -129,12 +130,16 @@ def shell_quad_frames(xyz):
     e1 /= np.linalg.norm(e1, axis=1)[:, None]
     R = np.stack([e1, np.cross(e3, e1), e3], axis=1)
     local = np.einsum("eij,eaj->eai", R, xyz - xyz.mean(axis=1, keepdims=True))
-    return R, local[:, :, :2], local[:, :, 2]
+    h = local[:, :, 2]
+    # Heights of round-off size (a flat quad in a tilted plane) are zero: offsets of 1e-12
+    # of the diagonal change the element's energy by about 1e-24 of itself.
+    h[np.abs(h).max(axis=1) <= 1e-12 * np.sqrt(size)] = 0.0
+    return R, local[:, :, :2], h
 
 
 def _jacobians(xy):
     """Jacobians ``J[a, b] = d x_b / d xi_a`` (n, 4, 2, 2) at the Gauss points, determinants."""
-    J = np.einsum("gan,enb->egab", _DN, xy)
+    J = _DN @ xy[:, None]  # (n, gauss, 2, 2)
     return J, J[..., 0, 0] * J[..., 1, 1] - J[..., 0, 1] * J[..., 1, 0]
 
 
@@ -238,7 +243,9 @@ def shell_quad_matrices(xyz, section, drilling=1e-3):
     for start in range(0, n, _BLOCK):
         part = slice(start, start + _BLOCK)
         K, M = _local_matrices(xy[part], h[part], _section_part(s, part), drilling)
-        Ke[part], Me[part] = _to_global(K, R[part]), _to_global(M, R[part])
+        Ke[part] = _to_global(K, R[part])
+        # Unwarped, every 3 x 3 block of M is a multiple of the identity, which T.T M T keeps.
+        Me[part] = _to_global(M, R[part]) if np.any(h[part] != 0.0) else M
     return Ke, Me
 
 
@@ -265,14 +272,14 @@ def _local_matrices(xy, h, s, drilling):
     J, det = _jacobians(xy)
     inv = np.stack([J[..., 1, 1], -J[..., 0, 1], -J[..., 1, 0], J[..., 0, 0]], axis=-1)
     inv = inv.reshape(J.shape) / det[..., None, None]
-    dN = np.einsum("egab,gbn->egan", inv, _DN)  # (n, gauss, x or y, corner)
+    dN = inv @ _DN  # (n, gauss, x or y, corner)
 
     # Membrane, QM6: incompatible-mode strains with the centre Jacobian, scaled det J0 / det J.
-    J0 = np.einsum("an,enb->eab", _DN_CENTRE, xy)
+    J0 = _DN_CENTRE @ xy
     det0 = J0[:, 0, 0] * J0[:, 1, 1] - J0[:, 0, 1] * J0[:, 1, 0]
     inv0 = np.stack([J0[:, 1, 1], -J0[:, 0, 1], -J0[:, 1, 0], J0[:, 0, 0]], axis=-1)
     inv0 = inv0.reshape(J0.shape) / det0[:, None, None]
-    dP = np.einsum("eab,gbk->egak", inv0, _DP) * (det0[:, None] / det)[..., None, None]
+    dP = (inv0[:, None] @ _DP) * (det0[:, None] / det)[..., None, None]
     w_m = E * s.membrane_thickness / (1.0 - nu**2)
     w_m = w_m[:, None] * det
     K_cc = _plane_block(w_m, nu, dN, dN)
@@ -284,7 +291,7 @@ def _local_matrices(xy, h, s, drilling):
     b = np.concatenate([0.5 * dN[:, :, 1], -0.5 * dN[:, :, 0], np.broadcast_to(_N, (n, 4, 4))], 2)
     G = E / (2.0 * (1.0 + nu))
     gamma_d = drilling * G * s.membrane_thickness  # N/m, see the module docstring
-    K_membrane += np.einsum("eg,egi,egj->eij", gamma_d[:, None] * det, b, b)
+    K_membrane += ((gamma_d[:, None] * det)[..., None] * b).transpose(0, 2, 1) @ b
 
     # Bending on (w, beta_x, beta_y): curvatures from the rotations, MITC4 transverse shear.
     K_bending = np.zeros((n, 12, 12))
@@ -300,9 +307,9 @@ def _local_matrices(xy, h, s, drilling):
         ],
         axis=2,
     )
-    B_shear = np.einsum("egab,egbi->egai", inv, gamma_natural)  # (gamma_xz, gamma_yz)
+    B_shear = (inv @ gamma_natural).reshape(n, 8, 12)  # (gamma_xz, gamma_yz)
     w_s = (SHEAR_CORRECTION * G * s.shear_thickness)[:, None] * det
-    K_bending += np.einsum("eg,egai,egaj->eij", w_s, B_shear, B_shear)
+    K_bending += (np.repeat(w_s, 2, axis=1)[..., None] * B_shear).transpose(0, 2, 1) @ B_shear
 
     Ke = np.zeros((n, 24, 24))
     Ke[:, _MEMBRANE_DOFS[:, None], _MEMBRANE_DOFS] = K_membrane
@@ -310,7 +317,7 @@ def _local_matrices(xy, h, s, drilling):
     Ke[:, _BENDING_DOFS[:, None], _BENDING_DOFS] = K_bending * signs
 
     # Consistent mass: the same bilinear integral for every component.
-    NN = np.einsum("eg,gi,gj->eij", det, _N, _N)
+    NN = (det @ (_N[:, :, None] * _N[:, None, :]).reshape(4, 16)).reshape(n, 4, 4)
     inertia = np.stack([s.mass_per_area] * 3 + [s.rotary_inertia_per_area] * 3, axis=1)
     Me = NN[:, :, None, :, None] * (inertia[:, :, None] * np.eye(6))[:, None, :, None, :]
     Me = Me.reshape(n, 24, 24)

@@ -9,6 +9,7 @@ from numpy.testing import assert_allclose
 
 from fem.eigen import free_free_modes, mass_orthonormalise, modal_mass_at_unit_displacement
 from fem.labels import mode_labels
+from fem.pardiso import mkl_runtime
 from fem.rigid_body import rigid_body_modes
 
 
@@ -109,10 +110,12 @@ def test_modal_mass_of_a_bending_mode_is_a_quarter_of_the_body_mass(solved):
     assert masses[first] == pytest.approx(26000.0 / 4, rel=1e-5)
 
 
-@pytest.mark.parametrize(("solver", "module", "extra"), [
-    ("cholmod", "sksparse.cholmod", "fast"), ("pardiso", "pypardiso", "pardiso")])
-def test_each_factorisation_gives_the_modes_of_superlu(small_beam, solver, module, extra):
-    pytest.importorskip(module, reason=f"{module} (the '{extra}' extra) not installed")
+@pytest.mark.parametrize("solver", ["cholmod", "pardiso"])
+def test_each_factorisation_gives_the_modes_of_superlu(small_beam, solver):
+    if solver == "cholmod":
+        pytest.importorskip("sksparse.cholmod", reason="scikit-sparse (the 'cholmod' extra)")
+    elif mkl_runtime() is None:
+        pytest.skip("the MKL runtime is not installed")
     R = small_beam.rigid_body_modes()
     a = free_free_modes(small_beam.K, small_beam.M, R, n_modes=8, solver=solver)
     b = free_free_modes(small_beam.K, small_beam.M, R, n_modes=8, solver="superlu")

@@ -5,9 +5,12 @@ properties, shell panel sections, the imported mesh) into one frozen description
 :func:`build_model` hands it to :func:`fem.description.carbody_model`.
 """
 
+import math
+
 import numpy as np
 
 from fem.description import BeamDescription, TotalMassError, carbody_model
+from fem.memory import SolveMemoryError, largest_solve
 from fem.properties import BeamSection, thin_walled_box_inertias
 
 from ..config.carbody import PROPERTY_KEYS
@@ -98,10 +101,29 @@ def build_model(config):
     Raises
     ------
     ConfigError
-        ``carbody.shell.total_mass`` lighter than the structure and its equipment.
+        ``carbody.shell.total_mass`` lighter than the structure and its equipment, or a shell
+        or mesh body whose free-free solve would not fit in the machine's memory (refused
+        before assembly, with the estimate and what would fit).
     """
     description = carbody_description(config)
     try:
-        return carbody_model(description)
+        return carbody_model(description, n_modes=config.analysis.n_modes)
     except TotalMassError as e:
         raise ConfigError(f"carbody.shell.{e}") from None
+    except SolveMemoryError as e:
+        raise ConfigError(_memory_message(config, e)) from None
+
+
+def _memory_message(config, error):
+    """The refusal of a solve too large for the machine, with the size that would fit."""
+    fits = largest_solve(error.available, error.solver, config.analysis.n_modes)
+    if config.carbody.model == "shell":
+        size = config.carbody.shell.element_size
+        # one node per element_size^2 of surface: DOF scale as 1 / element_size^2
+        coarser = size * (error.n_dof / max(fits, 1)) ** 0.5
+        step = 10.0 ** (math.floor(math.log10(coarser)) - 2)
+        coarser = math.ceil(coarser / step) * step  # three digits, rounded up: it fits
+        return (f"carbody.shell.element_size: {error}; allowed here: at least {coarser:.3g} m "
+                f"(about {fits} DOF), got {size:g}")
+    return (f"carbody.mesh: {error}; allowed here: a mesh of at most about {fits} DOF, "
+            f"got {error.n_dof}")
