@@ -10,9 +10,10 @@ chosen for the symmetric positive definite ``K - sigma M`` of a shell body:
   taken only when ``iparm[0] = 0``; with ``iparm[0] = 1`` every entry left at zero means its
   zero option, and ``iparm[1] = 0`` is minimum degree, which on a 400k-DOF shell body does
   2.9 times the floating-point operations of nested dissection (docs/validation.md);
-- ``iparm[9] = 13``: pivots below ``1e-13 |A|`` would be perturbed (with zero, every pivot
-  below ``|A|`` is), and a factorisation that perturbs any is refused;
-- ``iparm[23] = 1``: the two-level parallel factorisation, whose solve is also 2 times faster;
+- ``iparm[9] = 13``: pivots below ``1e-13`` of their scale would be perturbed (zero would
+  mean ``10^0``), and a factorisation that perturbs any is refused;
+- ``iparm[23] = 1``: the two-level parallel factorisation, whose one-vector solve is also 2
+  times faster (400k DOF: 0.074 s instead of 0.145 s);
 - a solve runs on as many threads as the factorisation did, whatever limit is set
   meanwhile (threadpoolctl's, for ARPACK): with fewer, the two-level factor gives wrong
   solutions;
