@@ -166,16 +166,13 @@ class PardisoCholesky:
         -------
         x : same shape as b
         """
-        return self._substitute(33, b)
-
-    def _substitute(self, phase, b):
         b = np.asarray(b, dtype=float)
         if b.shape[0] != self.n:
             raise ValueError(f"b has {b.shape[0]} rows, the matrix {self.n}")
         b = np.ascontiguousarray(b) if b.ndim == 1 else np.asfortranarray(b)
         previous = self._set_threads(self._threads)
         try:
-            return self._phase(phase, b)
+            return self._phase(33, b)
         finally:
             self._set_threads(previous)
 
