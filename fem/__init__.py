@@ -18,7 +18,8 @@ local frames (``frames``) and interpolation (``beam_interpolation``), section pr
 (``shell_carbody``, its end walls ``shell_end_wall``), shell meshes (``shell_mesh``), imported
 meshes (``mesh_import``) and plate test meshes (``plate_meshes``); shared pieces (``mesh``,
 ``dofs``, ``assembly``, ``rigid_body``); free-free modes (``eigen``, with ARPACK or the block
-shift-invert Lanczos of ``block_lanczos``), their labels
+shift-invert Lanczos of ``block_lanczos``; the MKL PARDISO factorisation ``pardiso``; the memory
+a solve needs, checked before assembly, ``memory``), their labels
 (``labels``, ``shell_labels``) and the closed forms they are validated against
 (``closed_forms``, ``timoshenko_closed_forms``).
 """

@@ -4,7 +4,7 @@
 :func:`block_pattern` finds the node-block sparsity once (from node pairs, 36 times fewer than
 DOF pairs) and :func:`scatter_elements` adds element matrices into its data with a
 ``bincount``, with no sort of the DOF pairs, a block of elements at a time, so the element
-matrices of a whole mesh need never be held at once (:func:`assemble_blocks` for whole arrays).
+matrices of a whole mesh need never be held at once; :func:`pattern_matrix` makes the matrix.
 """
 
 from dataclasses import dataclass
@@ -15,7 +15,6 @@ import scipy.sparse as sp
 __all__ = [
     "BlockPattern",
     "assemble",
-    "assemble_blocks",
     "block_pattern",
     "pattern_matrix",
     "scatter_elements",
@@ -157,30 +156,3 @@ def pattern_matrix(pattern, data):
                      shape=(pattern.n_dof,) * 2)
     A.eliminate_zeros()  # structural zeros of the element blocks cost matvec and fill time
     return A
-
-
-def assemble_blocks(pattern, element_matrices, diagonal=None, chunk=65536):
-    """Sum element matrices of one or more kinds into one matrix of a :class:`BlockPattern`.
-
-    Parameters
-    ----------
-    pattern : BlockPattern
-    element_matrices : sequence of (n_elements, n_dof_e, n_dof_e) float
-        One array per connectivity of the pattern, DOF node by node as :func:`fem.dofs.dof_map`.
-    diagonal : (n_dof,) float, optional
-        Added to the diagonal (lumped masses).
-    chunk : int
-        Elements per scatter (bounds the index arrays in memory).
-
-    Returns
-    -------
-    (n_dof, n_dof) scipy.sparse.csr_array
-        Duplicates summed, exact zeros dropped, as :func:`assemble`.
-    """
-    data = np.zeros(len(pattern.indices))
-    for kind, matrices in enumerate(element_matrices):
-        for start in range(0, len(matrices), chunk):
-            scatter_elements(pattern, kind, start, [matrices[start:start + chunk]], [data])
-    if diagonal is not None:
-        data[pattern.diagonal] += diagonal
-    return pattern_matrix(pattern, data)

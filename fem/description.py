@@ -22,6 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .carbody import PointMass, beam_carbody
+from .eigen import available_solver
+from .memory import check_solve_memory
 from .properties import BeamSection, ShellSection
 from .shell_mesh import ShellMesh
 
@@ -193,9 +195,6 @@ def carbody_model(description, n_modes=None, solver="auto"):
 
     def check_memory(mesh):
         if n_modes is not None:
-            from .eigen import available_solver
-            from .memory import check_solve_memory
-
             check_solve_memory(6 * len(mesh.nodes), available_solver(solver), n_modes)
 
     d = description

@@ -10,8 +10,9 @@ or the block shift-invert Lanczos of :mod:`fem.block_lanczos` (``method="block"`
 (:mod:`fem.pardiso`; the ``mkl`` wheel, a dependency on x86-64) when the MKL runtime is
 there, else by CHOLMOD (scikit-sparse, the optional ``cholmod`` extra) when that is, else by
 SuperLU in symmetric mode (minimum degree on A^T + A, no pivoting), about half the time and
-memory of SuperLU's default unsymmetric ordering. On the 400k-DOF shell body the whole solve
-takes 19 s with PARDISO, 32 s with CHOLMOD and 102 s with SuperLU (docs/validation.md).
+memory of SuperLU's default unsymmetric ordering. On the 400k-DOF default shell body the eigen
+solve took 19-23 s with PARDISO, 32 s with CHOLMOD and 102-120 s with SuperLU
+(docs/validation.md).
 """
 
 import contextlib

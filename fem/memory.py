@@ -8,6 +8,8 @@ vectors). ``benchmarks/shell_vs_calculix.py`` prints this estimate beside the me
 docs/validation.md has the table.
 """
 
+import os
+
 __all__ = ["SolveMemoryError", "available_memory", "check_solve_memory", "largest_solve",
            "solve_memory"]
 
@@ -90,8 +92,6 @@ def available_memory():
     except (OSError, KeyError, ValueError):
         pass
     try:
-        import os
-
         return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
     except (AttributeError, ValueError, OSError):
         return None

@@ -139,20 +139,9 @@ class PardisoCholesky:
 
     def _phase(self, phase, b):
         x = np.zeros_like(b)
-        error = ctypes.c_int32(0)
-        self._pardiso(
-            self._handle.ctypes.data, ctypes.byref(ctypes.c_int32(1)),
-            ctypes.byref(ctypes.c_int32(1)), ctypes.byref(ctypes.c_int32(2)),
-            ctypes.byref(ctypes.c_int32(phase)), ctypes.byref(ctypes.c_int32(self.n)),
-            self._data.ctypes.data, self._indptr.ctypes.data, self._indices.ctypes.data,
-            self._perm.ctypes.data, ctypes.byref(ctypes.c_int32(1 if b.ndim == 1 else b.shape[1])),
-            self._iparm.ctypes.data, ctypes.byref(ctypes.c_int32(0)), b.ctypes.data,
-            x.ctypes.data, ctypes.byref(error),
-        )
-        if error.value != 0:
-            reason = _ERRORS.get(error.value, "unknown error")
-            raise np.linalg.LinAlgError(f"PARDISO phase {phase} failed: {reason} "
-                                        f"(error {error.value})")
+        _call(self._pardiso, self._handle, phase, self.n, self._iparm,
+              (self._data, self._indptr, self._indices, self._perm, b, x),
+              1 if b.ndim == 1 else b.shape[1])
         return x
 
     def __call__(self, b):
@@ -177,12 +166,26 @@ class PardisoCholesky:
             self._set_threads(previous)
 
 
+def _call(pardiso, handle, phase, n, iparm, arrays=None, n_rhs=1):
+    """One call of ``pardiso`` (real SPD, one matrix) for ``phase``; raise on its error.
+
+    ``arrays``: the upper triangle's ``data, indptr, indices``, the permutation, ``b`` and
+    ``x``; None where the phase reads none of them (-1, release).
+    """
+    pointers = [a.ctypes.data for a in arrays] if arrays else [None] * 6
+    data, indptr, indices, perm, b, x = pointers
+    error = ctypes.c_int32(0)
+    pardiso(handle.ctypes.data, ctypes.byref(ctypes.c_int32(1)), ctypes.byref(ctypes.c_int32(1)),
+            ctypes.byref(ctypes.c_int32(2)), ctypes.byref(ctypes.c_int32(phase)),
+            ctypes.byref(ctypes.c_int32(n)), data, indptr, indices, perm,
+            ctypes.byref(ctypes.c_int32(n_rhs)), iparm.ctypes.data,
+            ctypes.byref(ctypes.c_int32(0)), b, x, ctypes.byref(error))
+    if error.value != 0:
+        reason = _ERRORS.get(error.value, "unknown error")
+        raise np.linalg.LinAlgError(f"PARDISO phase {phase} failed: {reason} "
+                                    f"(error {error.value})")
+
+
 def _release(pardiso, handle, n, iparm):
     """Free PARDISO's memory of a factor (phase -1)."""
-    error = ctypes.c_int32(0)
-    none = ctypes.c_void_p()
-    pardiso(handle.ctypes.data, ctypes.byref(ctypes.c_int32(1)), ctypes.byref(ctypes.c_int32(1)),
-            ctypes.byref(ctypes.c_int32(2)), ctypes.byref(ctypes.c_int32(-1)),
-            ctypes.byref(ctypes.c_int32(n)), none, none, none, none,
-            ctypes.byref(ctypes.c_int32(1)), iparm.ctypes.data, ctypes.byref(ctypes.c_int32(0)),
-            none, none, ctypes.byref(error))
+    _call(pardiso, handle, -1, n, iparm)

@@ -11,7 +11,6 @@ the drilling rotation minus the membrane rotation), so quads and triangles mix i
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 from .assembly import block_pattern, pattern_matrix, scatter_elements
 from .properties import ShellSection
@@ -187,4 +186,4 @@ def shell_model(mesh, sections, lumped_masses=None, drilling=1e-3, frame_section
         lumped[:, :3] = np.asarray(lumped_masses, float)[:, None]
         M_data[pattern.diagonal] += lumped.ravel()
     K, M = pattern_matrix(pattern, K_data), pattern_matrix(pattern, M_data)
-    return ShellModel(mesh=mesh, K=sp.csr_array(K), M=sp.csr_array(M), sections=dict(sections))
+    return ShellModel(mesh=mesh, K=K, M=M, sections=dict(sections))

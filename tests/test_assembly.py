@@ -5,7 +5,7 @@ import pytest
 import scipy.sparse as sp
 from numpy.testing import assert_allclose
 
-from fem.assembly import assemble, assemble_blocks, block_pattern, pattern_matrix, scatter_elements
+from fem.assembly import assemble, block_pattern, pattern_matrix, scatter_elements
 from fem.dofs import dof_map
 
 
@@ -20,6 +20,16 @@ def mixed_mesh():
     return kinds, matrices
 
 
+def block_sum(pattern, matrices, diagonal, chunk):
+    """Scatter every kind's matrices ``chunk`` elements at a time, add the diagonal."""
+    data = np.zeros(len(pattern.indices))
+    for kind, m in enumerate(matrices):
+        for start in range(0, len(m), chunk):
+            scatter_elements(pattern, kind, start, [m[start:start + chunk]], [data])
+    data[pattern.diagonal] += diagonal
+    return pattern_matrix(pattern, data)
+
+
 def coo_sum(kinds, matrices, n_dof):
     return sum(assemble(m, dof_map(c), n_dof) for c, m in zip(kinds, matrices, strict=True))
 
@@ -28,7 +38,7 @@ def test_block_assembly_equals_the_coo_sum(mixed_mesh):
     kinds, matrices = mixed_mesh
     pattern = block_pattern(kinds, 40)
     diagonal = np.arange(240.0)
-    A = assemble_blocks(pattern, matrices, diagonal=diagonal, chunk=4)
+    A = block_sum(pattern, matrices, diagonal, chunk=4)
     reference = coo_sum(kinds, matrices, 240) + sp.diags_array(diagonal)
     # the same sums of the same numbers in another order: round-off of a few terms of size 1
     assert_allclose(A.toarray(), reference.toarray(), atol=1e-14)
@@ -52,5 +62,5 @@ def test_scattering_two_matrices_at_once_leaves_the_pattern_intact(mixed_mesh):
 def test_every_diagonal_entry_is_in_the_pattern():
     # node 2 belongs to no element: its diagonal still takes a lumped mass
     pattern = block_pattern([np.array([[0, 1]])], 3)
-    A = assemble_blocks(pattern, [np.ones((1, 12, 12))], diagonal=np.full(18, 5.0))
+    A = block_sum(pattern, [np.ones((1, 12, 12))], np.full(18, 5.0), chunk=1)
     assert_allclose(A.diagonal(), np.r_[np.full(12, 6.0), np.full(6, 5.0)])

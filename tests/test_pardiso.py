@@ -24,7 +24,7 @@ def test_solves_equal_scipy_for_one_and_many_right_hand_sides(laplacian):
     rng = np.random.default_rng(0)
     b, B = rng.standard_normal(900), rng.standard_normal((900, 5))
     lu = spla.splu(sp.csc_array(laplacian))
-    # two direct solves of a matrix of condition about 4e3: agree to 1e-12
+    # two direct solves of a matrix of 2-norm condition 371: agree to 1e-12
     assert_allclose(factor(b), lu.solve(b), rtol=1e-12, atol=1e-12)
     assert_allclose(factor(B), lu.solve(B), rtol=1e-12, atol=1e-12)
     assert factor.factor_nonzeros > laplacian.nnz // 2
