@@ -1,4 +1,4 @@
-"""One table of the project's timing targets: each case in its own process, wall time and peak RSS.
+"""One table of the project's timing targets: each case in its own process, time and peak memory.
 
 Usage::
 
@@ -12,6 +12,11 @@ The per-subject scripts beside this one measure each subject in depth (beam_mode
 shell_solvers.py, shell_vs_calculix.py, vehicle.py, viewer.py, sweep.py); this one runs a
 representative case of each through the public API or the command line and prints
 ``case | size | seconds | peak MB | target``. Speed targets live here, never in the tests.
+
+Peak MB is the memory of the case's process and every process it starts (the run's and the
+sweep's workers): on Linux the peak of their summed proportional set size (PSS: a page shared
+by n processes counts 1/n in each), sampled every 0.1 s from /proc; elsewhere the larger of the
+process's and its largest child's peak resident set (``ru_maxrss``).
 """
 
 import argparse
@@ -51,7 +56,7 @@ CASES = [
      "from studies.analyses.sweep import sweep; d = tempfile.TemporaryDirectory(); "
      "sweep(sweep_config(False), cache_dir=d.name, progress=False); d.cleanup()", "< 30 s"),
     ("carbody run (the main job)", "default shell vehicle, 5 devices",
-     ["run", "--out", "{tmp}/report"], "< 300 s"),
+     ["run", "--out", "{tmp}/report"], "<= 70 s"),
 ]
 FULL = [
     ("shell modes, fine mesh", "element 0.1 m (~250 k DOF), 30 modes",
@@ -75,24 +80,65 @@ else:
     code = main(what)
     if code:
         sys.exit(code)
-print("MAXRSS", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+print("MAXRSS", max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+                   resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss))
 """
 
 
+def _tree(pid):
+    """pid and its descendants (Linux /proc)."""
+    pids = [pid]
+    try:
+        for task in os.listdir(f"/proc/{pid}/task"):
+            try:
+                with open(f"/proc/{pid}/task/{task}/children") as f:
+                    children = f.read().split()
+            except OSError:
+                continue
+            for child in children:
+                pids += _tree(int(child))
+    except OSError:
+        pass
+    return pids
+
+
+def _pss_bytes(pid):
+    try:
+        with open(f"/proc/{pid}/smaps_rollup") as f:
+            for line in f:
+                if line.startswith("Pss:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return 0
+
+
 def run_case(what, tmp):
-    """(seconds, peak MB) of one case in a fresh process."""
+    """(seconds, peak MB) of one case in a fresh process (module docstring: peak MB)."""
     import json
 
     if not isinstance(what, str):
         what = [a.format(tmp=tmp) for a in what]
     start = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", _WRAPPER, json.dumps(what)],
-                          capture_output=True, text=True,
-                          cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    seconds = time.perf_counter() - start
-    if done.returncode != 0:
-        raise RuntimeError(f"{what}: exit {done.returncode}\n{done.stderr[-2000:]}")
-    kib = int(done.stdout.strip().splitlines()[-1].split()[1])
+    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+        process = subprocess.Popen(
+            [sys.executable, "-c", _WRAPPER, json.dumps(what)], stdout=out, stderr=err,
+            text=True, cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+        sampled = os.path.exists(f"/proc/{process.pid}/smaps_rollup")
+        peak = 0
+        while process.poll() is None:
+            if sampled:
+                peak = max(peak, sum(_pss_bytes(pid) for pid in _tree(process.pid)))
+            time.sleep(0.1)
+        seconds = time.perf_counter() - start
+        out.seek(0)
+        err.seek(0)
+        stdout, stderr = out.read(), err.read()
+    if process.returncode != 0:
+        raise RuntimeError(f"{what}: exit {process.returncode}\n{stderr[-2000:]}")
+    if sampled and peak:
+        return seconds, peak / 2**20
+    kib = int(stdout.strip().splitlines()[-1].split()[1])
     return seconds, kib / 1024.0
 
 
@@ -127,7 +173,7 @@ def main():
         for case, size, what, target in CASES + (FULL if args.full else []):
             seconds, peak = run_case(what, tmp)
             print(f"| {case} | {size} | {seconds:.1f} | {peak:.0f} | {target} |", flush=True)
-    print("\npeak MB: the peak resident set of the case's process (ru_maxrss)")
+    print("\npeak MB: the case's process and the processes it starts (module docstring)")
 
 
 if __name__ == "__main__":

@@ -8,7 +8,8 @@ gives the response ``y = H(omega) e^{-j omega tau} sqrt(S_rr)``, and the output 
 frequency: the state matrix is diagonalised once, ``A = V diag(lambda) V^-1``, so
 ``(j omega I - A)^-1 = V diag(1 / (j omega - lambda)) V^-1`` costs O(n) per frequency line;
 a system whose eigenvectors are too ill-conditioned is solved line by line in one batched
-``numpy.linalg.solve`` instead.
+``numpy.linalg.solve`` instead. :func:`modal_form` keeps the diagonalisation, so a ride at
+many speeds (other delays and track spectra, the same system) pays for it once.
 """
 
 from dataclasses import dataclass
@@ -19,8 +20,10 @@ from .spectral import line_widths
 
 __all__ = [
     "FeedbackResponse",
+    "ModalForm",
     "feedback_response",
     "frequency_response",
+    "modal_form",
     "output_covariance",
     "pseudo_excitation_psd",
     "transmissibility",
@@ -38,23 +41,76 @@ def _check_omega(omega):
     return omega
 
 
+@dataclass(frozen=True)
+class ModalForm:
+    """A system's state matrix diagonalised once, for responses at any frequencies and delays.
+
+    Attributes
+    ----------
+    system : StateSpace
+    eigenvalues : (n,) complex or None
+        ``lambda`` of ``A = V diag(lambda) V^-1``; None when the eigenvectors are too
+        ill-conditioned and every frequency line is solved directly.
+    track_input, rate_input : (n, n_w) complex or None
+        ``V^-1 B_track`` and ``V^-1 B_rate``.
+    output : (n_y, n) complex or None
+        ``C V``.
+    """
+
+    system: object
+    eigenvalues: np.ndarray = None
+    track_input: np.ndarray = None
+    rate_input: np.ndarray = None
+    output: np.ndarray = None
+
+
+def modal_form(system, method="auto"):
+    """Diagonalise a system for :func:`frequency_response` at many frequencies or delays.
+
+    Parameters
+    ----------
+    system : StateSpace
+    method : {"auto", "eig", "solve"}
+        ``eig``: always diagonalise; ``solve``: never; ``auto``: diagonalise unless the
+        eigenvector matrix's condition number (2-norm) exceeds 1e8.
+
+    Returns
+    -------
+    ModalForm
+    """
+    if method not in ("auto", "eig", "solve"):
+        raise ValueError(f"method must be 'auto', 'eig' or 'solve', got {method!r}")
+    if method == "solve":
+        return ModalForm(system)
+    lam, V = np.linalg.eig(system.A)
+    if method == "auto" and not np.linalg.cond(V) < _MAX_EIGENVECTOR_CONDITION:
+        return ModalForm(system)
+    inputs = np.linalg.solve(V, np.hstack([system.B_track, system.B_rate]))
+    n_w = system.B_track.shape[1]
+    return ModalForm(system, lam, inputs[:, :n_w], inputs[:, n_w:], system.C @ V)
+
+
 def frequency_response(system, omega, delays, method="auto"):
     """Complex response of every output to a unit harmonic track profile at the first wheelset.
 
     Parameters
     ----------
-    system : StateSpace
-        Open or closed loop, without free control inputs.
+    system : StateSpace or ModalForm
+        Open or closed loop, without free control inputs; a :class:`ModalForm` reuses its
+        diagonalisation (``method`` is then ignored).
     omega : (n_f,) float, rad/s
     delays : (n_w,) float, s
         Delay of each wheelset behind the first (``delays[0] = 0``).
     method : {"auto", "eig", "solve"}
+        As :func:`modal_form`.
 
     Returns
     -------
     (n_f, n_y) complex
         Output per m of track profile amplitude.
     """
+    form = system if isinstance(system, ModalForm) else None
+    system = system.system if form is not None else system
     omega = _check_omega(omega)
     delays = np.asarray(delays, float)
     if delays.shape != (system.B_track.shape[1],):
@@ -62,18 +118,16 @@ def frequency_response(system, omega, delays, method="auto"):
             f"delays: expected {system.B_track.shape[1]} values (one per wheelset), "
             f"got shape {delays.shape}"
         )
+    if form is None:
+        form = modal_form(system, method)
     s = 1j * omega
     d = np.exp(-s[:, None] * delays[None, :])  # (n_f, n_w) wheelset phases
     direct = d @ system.D_track.T + s[:, None] * (d @ system.D_rate.T)
-    if method not in ("auto", "eig", "solve"):
-        raise ValueError(f"method must be 'auto', 'eig' or 'solve', got {method!r}")
-    if method in ("auto", "eig"):
-        lam, V = np.linalg.eig(system.A)
-        if method == "eig" or np.linalg.cond(V) < _MAX_EIGENVECTOR_CONDITION:
-            G_track = np.linalg.solve(V, system.B_track)  # modal input matrices (n, n_w)
-            G_rate = np.linalg.solve(V, system.B_rate)
-            modal = (d @ G_track.T + s[:, None] * (d @ G_rate.T)) / (s[:, None] - lam)
-            return modal @ (system.C @ V).T + direct
+    if form.eigenvalues is not None:
+        modal = np.hstack([d, s[:, None] * d]) @ np.vstack([form.track_input.T,
+                                                            form.rate_input.T])
+        modal /= s[:, None] - form.eigenvalues  # (n_f, n) modal coordinates
+        return modal @ form.output.T + direct
     drive = d @ system.B_track.T + s[:, None] * (d @ system.B_rate.T)  # (n_f, n)
     n = system.n_states
     resolvent = s[:, None, None] * np.eye(n) - system.A
@@ -86,7 +140,7 @@ def pseudo_excitation_psd(system, omega, track_psd, delays, method="auto"):
 
     Parameters
     ----------
-    system : StateSpace
+    system : StateSpace or ModalForm
     omega : (n_f,) float, rad/s
     track_psd : (n_f,) float
         One-sided temporal track PSD at omega, m^2/(rad/s).
@@ -124,7 +178,7 @@ def output_covariance(system, omega, track_psd, delays, rows=None, method="auto"
 
     Parameters
     ----------
-    system : StateSpace
+    system : StateSpace or ModalForm
     omega : (n_f,) float, rad/s
     track_psd : (n_f,) float, m^2/(rad/s), one-sided
     delays : (n_w,) float, s
@@ -149,7 +203,7 @@ def transmissibility(system, omega, delays, output=0):
 
     Every wheelset sees the same amplitude (only the phase lags), so this is Wang et al. 2022's
     Fig. 8 ratio of the mid-body displacement to the first wheelset's profile. Returns
-    (n_f,) float.
+    (n_f,) float; ``system`` may be a :class:`ModalForm`.
     """
     return np.abs(frequency_response(system, omega, delays)[:, output])
 

@@ -7,7 +7,8 @@ r"""Continuous algebraic Riccati equation (CARE): the solver behind ``lqr`` and 
 with K and the eigenvalues of :math:`A - B K`. Method: ordered real Schur form of the
 Hamiltonian, balanced by a symplectic diagonal similarity (Laub 1979; Benner 1999); if the
 relative residual (:func:`_residual`) exceeds 1e-11, one Newton-Kleinman step
-(:func:`_newton_step`) and, failing that, scipy's extended-pencil (QZ) solver.
+(:func:`_newton_step`) and, if the residual is then still above the accepted ``RESIDUAL_RTOL``,
+scipy's extended-pencil (QZ) solver.
 :func:`coupling.control.lqr` calls it directly and :func:`coupling.control.kalman_gain` on the
 dual data :math:`(A^T, C^T, G W G^T, V, G H)`; the ``names`` dict they pass words every error
 for their own problem.
@@ -90,7 +91,7 @@ def care(A, B, Q, R, N, names, gain_rtol=GAIN_RTOL):
         residual = _residual(A, B, Q, N, S, R)
     if residual > 1e-3 * RESIDUAL_RTOL:  # rare (ill-conditioned): refine, then try QZ
         S, residual = min([(S, residual), _newton_step(A, B, Q, R, N, S)], key=lambda c: c[1])
-    if residual > 1e-3 * RESIDUAL_RTOL:
+    if residual > RESIDUAL_RTOL:  # a rescue: QZ rarely improves an accepted Newton step
         try:
             S2 = sl.solve_continuous_are(A, B, Q, R, s=N)
         except (np.linalg.LinAlgError, ValueError) as err:

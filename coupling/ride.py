@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .comfort import comfort_index_vertical, sperling_index_from_psd
-from .pseudo_excitation import pseudo_excitation_psd
+from .pseudo_excitation import ModalForm, modal_form, pseudo_excitation_psd
 from .spectral import frequency_grid, rms_from_psd, track_input_psd
 
 __all__ = ["RideResult", "ride_study"]
@@ -66,7 +66,7 @@ def ride_study(system, wheelset_x, spectrum, speeds_kmh, band_hz=(0.3, 100.0), l
 
     Parameters
     ----------
-    system : coupling.state_space.StateSpace
+    system : coupling.state_space.StateSpace or coupling.pseudo_excitation.ModalForm
         Open or closed loop; outputs named ``"acceleration at x = ..."`` are rated for comfort.
     wheelset_x : (n_w,) float, m
         Wheelset positions along the body, front first.
@@ -85,12 +85,14 @@ def ride_study(system, wheelset_x, spectrum, speeds_kmh, band_hz=(0.3, 100.0), l
         raise ValueError(f"speeds_kmh must be a non-empty list of speeds > 0, got {speeds_kmh}")
     omega, _ = frequency_grid(band_hz, lines)
     x = np.asarray(wheelset_x, float)
+    form = system if isinstance(system, ModalForm) else modal_form(system)  # once for all speeds
+    system = form.system
     accelerations = tuple(i for i, name in enumerate(system.outputs)
                           if name.startswith("acceleration at"))
     psd, rms, sperling, comfort = [], [], [], []
     for kmh in speeds:
         v = kmh / 3.6
-        S = pseudo_excitation_psd(system, omega, track_input_psd(spectrum, omega, v, convention),
+        S = pseudo_excitation_psd(form, omega, track_input_psd(spectrum, omega, v, convention),
                                   (x - x[0]) / v)
         psd.append(S)
         rms.append(rms_from_psd(omega, S, convention))

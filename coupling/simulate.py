@@ -9,7 +9,12 @@ run as one first-order recursion per eigenvalue (``scipy.signal.lfilter``), so a
 costs no Python loop. A semi-active controller is nonlinear; it runs step by step with the
 force held over each step (zero-order hold): at sample k the demand ``-K x_k`` is clipped to
 the forces an adjustable damper c in ``damping_range`` plus an adjustable inerter b in
-``inertance_range`` can give (coupling.semi_active).
+``inertance_range`` can give (coupling.semi_active). The loop needs only the few signals the
+law reads (demand, relative velocity and acceleration). By superposition they are the track's
+part, run by the recursion above, plus the forces' part, which over a block of samples is the
+free response of the block's starting state plus a convolution with the Markov parameters
+``R Phi^m G_f``: a step of the loop costs a few operations on these signals, no product with
+the n x n transition matrix; the outputs follow from the forces by the recursion again.
 
 Algebraic loop: the inerter part ``-b a_rel`` acts on a relative acceleration that the force
 itself changes, ``a_rel = a_0 + g F`` at the same instant (``g = V B_control``, V the rows
@@ -94,7 +99,54 @@ def _first_order_hold(A, B, dt):
     return Phi, Ga - Gb, Gb
 
 
-_BLOCK = 8192  # samples per block of simulate
+_BLOCK = 8192  # samples per block of the modal recursion
+_LOOP_BLOCK = 128  # samples per block of the semi-active loop's superposition
+
+
+class _Recursion:
+    """``x_{k+1} = Phi x_k + w_k`` from ``x_0 = 0``, one first-order filter per eigenvalue.
+
+    Phi is real, so its complex eigenvalues come in conjugate pairs whose modal coordinates
+    are conjugate: only the one with ``Im > 0`` is run, and counted twice in the real part.
+    """
+
+    def __init__(self, Phi):
+        lam, V = np.linalg.eig(Phi)
+        self.eigenvalues, self.V = lam, V
+        self.kept = np.flatnonzero(lam.imag >= 0.0)
+        self.weights = np.where(lam[self.kept].imag > 0.0, 2.0, 1.0)
+        if np.count_nonzero(lam.imag > 0.0) != np.count_nonzero(lam.imag < 0.0):
+            raise ValueError("the transition matrix's eigenvalues are not conjugate pairs")
+
+    def outputs(self, Y, matrices, drives):
+        """``Y x_k`` for every sample, with ``w_k = sum_i matrices[i] @ drives[i][k]``.
+
+        Parameters
+        ----------
+        Y : (n_o, n) float
+        matrices : sequence of (n, m_i) float
+        drives : sequence of (n_t - 1, m_i) float
+
+        Returns
+        -------
+        (n_t, n_o) float
+        """
+        lam = self.eigenvalues[self.kept]
+        H = np.linalg.solve(self.V, np.hstack(matrices))[self.kept]  # modal inputs
+        w = np.hstack(drives)
+        YV = (Y @ self.V[:, self.kept]) * self.weights
+        out = np.zeros((len(w) + 1, len(Y)))
+        z_last = np.zeros(len(lam), complex)  # modal state at the last sample of a block
+        # in blocks of samples: memory ~ n x block, not n x n_t, for tracks of any length
+        for start in range(1, len(out), _BLOCK):
+            stop = min(start + _BLOCK, len(out))
+            modal = H @ w[start - 1:stop - 1].T  # (n, block): x_k from w_{k-1}
+            z = np.empty_like(modal)
+            for i, mu in enumerate(lam):
+                z[i], _ = scipy.signal.lfilter([1.0], [1.0, -mu], modal[i], zi=[mu * z_last[i]])
+            z_last = z[:, -1]
+            out[start:stop] = np.real(YV @ z).T
+        return out
 
 
 def simulate(system, t, u, u_rate):
@@ -116,22 +168,70 @@ def simulate(system, t, u, u_rate):
     dt = t[1] - t[0]
     B = system.B_track + system.A @ system.B_rate
     Phi, G0, G1 = _first_order_hold(system.A, B, dt)
-    lam, V = np.linalg.eig(Phi)
-    CV = system.C @ V  # outputs of the modal coordinates
     direct = system.D_track + system.C @ system.B_rate
     y = u @ direct.T + u_rate @ system.D_rate.T
-    z_last = np.zeros(len(lam), complex)  # modal state at the last sample of a block
-    # in blocks of samples: memory ~ n x block, not n x n_t, for tracks of any length
-    for start in range(1, len(t), _BLOCK):
-        stop = min(start + _BLOCK, len(t))
-        drive = u[start - 1:stop - 1] @ G0.T + u[start:stop] @ G1.T  # x_k from x_{k-1}
-        modal = np.linalg.solve(V, drive.T)  # (n, block)
-        z = np.empty_like(modal)
-        for i, mu in enumerate(lam):
-            z[i], _ = scipy.signal.lfilter([1.0], [1.0, -mu], modal[i], zi=[mu * z_last[i]])
-        z_last = z[:, -1]
-        y[start:stop] += np.real(CV @ z).T
+    y += _Recursion(Phi).outputs(system.C, [G0, G1], [u[:-1], u[1:]])
     return TimeResponse(t=t, outputs=y, names=system.outputs)
+
+
+def _held_force_loop(signals, Phi, R, Gf, law, n_law, scalar):
+    """Forces of a sample-by-sample law on ``R xi_k``, each force held over its step.
+
+    Parameters
+    ----------
+    signals : (n_t, n_s) float
+        The signals ``R xi_k`` without the forces' part; returned with it (a new array).
+    Phi : (n, n) float
+        Transition matrix of one step.
+    R : (n_s, n) float
+        The signal rows of the state.
+    Gf : (n, n_u) float
+        State change per held newton: ``xi_{k+1} = Phi xi_k + Gf f_k + (track)``.
+    law : callable
+        Of the first ``n_law`` signals: ``scalar``: ``law(*signals_k) -> float``; else
+        ``law(signals_k) -> (n_u,)``. The other signals are only carried along.
+    n_law : int
+    scalar : bool
+
+    Returns
+    -------
+    signals : (n_t, n_s) float
+    forces : (n_t, n_u) float
+    """
+    n_t, (n, n_u) = len(signals), Gf.shape
+    block = min(_LOOP_BLOCK, n_t)
+    RP = np.empty((block, *R.shape))  # R Phi^m
+    RP[0] = R
+    for m in range(1, block):
+        RP[m] = RP[m - 1] @ Phi
+    markov = RP @ Gf  # (block, n_s, n_u): R Phi^m Gf
+    W = np.empty((block, n, n_u))  # Phi^(block - 1 - m) Gf: a block's forces to its end state
+    W[-1] = Gf
+    for m in range(block - 2, -1, -1):
+        W[m] = Phi @ W[m + 1]
+    W = W.transpose(1, 0, 2).reshape(n, block * n_u)
+    Phi_block = np.linalg.matrix_power(Phi, block)
+    signals = np.array(signals, float)
+    forces = np.zeros((n_t, n_u))
+    x = np.zeros(n)  # the forces' part of the state at the start of a block
+    h = markov[:, :, 0]
+    for k0 in range(0, n_t, block):
+        n_b = min(block, n_t - k0)
+        s, f = signals[k0:k0 + n_b], forces[k0:k0 + n_b]
+        s += RP[:n_b] @ x
+        if scalar:
+            for i in range(n_b):
+                fi = law(*s[i, :n_law].tolist())
+                if fi != 0.0:
+                    f[i, 0] = fi
+                    s[i + 1:] += fi * h[:n_b - 1 - i]
+        else:
+            for i in range(n_b):
+                f[i] = law(s[i, :n_law])
+                s[i + 1:] += markov[:n_b - 1 - i] @ f[i]
+        if n_b == block:
+            x = Phi_block @ x + W @ f.ravel()
+    return signals, forces
 
 
 @dataclass(frozen=True)
@@ -223,7 +323,6 @@ def simulate_semi_active(system, gain, velocity_rows, t, u, u_rate,
     Phi, G0, G1 = _first_order_hold(system.A, B, dt)
     n_w = u.shape[1]
     Gf = G0[:, n_w:] + G1[:, n_w:]  # force held constant over the step
-    drive = u[:-1] @ G0[:, :n_w].T + u[1:] @ G1[:, :n_w].T  # (n_t - 1, n)
     g = V @ system.B_control  # (n_u, n_u) relative acceleration per newton
     if n_u == 1 and any(1.0 + b * g[0, 0] <= 0.0 for b in b_range):
         raise ControlError(f"inertance_range {b_range} kg: 1 + b g <= 0 with g = {g[0, 0]:.4g} "
@@ -232,31 +331,17 @@ def simulate_semi_active(system, gain, velocity_rows, t, u, u_rate,
     R = np.vstack([-gain, V, V @ system.A])
     r = u @ (R @ system.B_rate).T
     r[:, 2 * n_u:] += u @ (V @ system.B_track).T + u_rate @ (V @ system.B_rate).T
-    xi = np.zeros(n)
-    n_y = len(system.outputs)
-    xi_outputs = np.zeros((len(t), n_y))  # C xi per sample: the state history is not kept
-    signals = np.zeros((len(t), 3 * n_u))
-    forces = np.zeros((len(t), n_u))
-    drive = np.vstack([drive, np.zeros(n)])
-    if n_u == 1:  # one matrix-vector product per step, the law on Python floats
+    RC = np.vstack([R, system.C])  # the law's signals, then the outputs' state part
+    signals = _Recursion(Phi).outputs(RC, [G0[:, :n_w], G1[:, :n_w]], [u[:-1], u[1:]])
+    signals[:, :3 * n_u] += r
+    if n_u == 1:  # the law on Python floats
         law = _scalar_law(c_range, b_range, float(g[0, 0]))
-        P, gf = np.vstack([R, system.C, Phi]), Gf[:, 0]
-        for k, (rd, rv, ra) in enumerate(r.tolist()):
-            o = P @ xi
-            d, v, a = o[0] + rd, o[1] + rv, o[2] + ra
-            signals[k] = d, v, a
-            xi_outputs[k] = o[3:3 + n_y]
-            f = law(d, v, a)
-            forces[k, 0] = f
-            xi = o[3 + n_y:] + drive[k] + gf * f
     else:  # damper only: no loop, any number of actuators
-        for k in range(len(t)):
-            o = R @ xi + r[k]
-            signals[k] = o
-            xi_outputs[k] = system.C @ xi
-            forces[k] = solve_realisable_force(o[:n_u], o[n_u:2 * n_u], o[2 * n_u:], 0.0,
-                                               c_range, b_range)
-            xi = Phi @ xi + drive[k] + Gf @ forces[k]
+        def law(o):
+            return solve_realisable_force(o[:n_u], o[n_u:2 * n_u], o[2 * n_u:], 0.0,
+                                          c_range, b_range)
+    signals, forces = _held_force_loop(signals, Phi, RC, Gf, law, 3 * n_u, n_u == 1)
+    signals, xi_outputs = signals[:, :3 * n_u], signals[:, 3 * n_u:]
     y = (
         xi_outputs
         + u @ (system.C @ system.B_rate + system.D_track).T

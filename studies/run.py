@@ -10,16 +10,23 @@ ranking by the realisable
 numbers -> mode-count and mesh convergence -> the report folder (studies.report.run_report):
 report.md, CSV files, PNG figures, the HTML mode viewer and the config used. Without CONFIG the
 built-in shell vehicle of Wang et al. 2022 (studies/config/defaults/wang2022_shell.yaml) runs.
+
+After the reduction the steps that do not need each other run side by side, one process per
+core (studies.analyses.executor): the mode-count and the mesh convergence from the start, each
+variant's ride as soon as its design exists. Every such step runs with one BLAS thread, so its
+numbers are the same bits on one core (where the steps run in this process, in turn) or many.
 """
 
 import dataclasses
 import logging
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from .analyses.convergence import convergence_study
+from .analyses.convergence import convergence_study, mesh_convergence
 from .analyses.device_variants import DEVICES, device_ride
+from .analyses.executor import executor
 from .config import ConfigError, builtin_config, config_to_dict, load_config
 from .models.modes import modal_analysis, modes_summary
 from .models.reduced_body import reduce_config, solve_config, with_fe_carbody
@@ -54,7 +61,8 @@ class RunResult:
         Per variant, in the order run.
     convergence : studies.analyses.convergence.ConvergenceResult
     seconds : dict of str to float
-        Each step's time and the ``total``, s.
+        Each step's own time (steps that run side by side overlap) and the ``total`` (wall
+        clock), s.
     files : tuple of pathlib.Path
         The files written, report.md last.
     """
@@ -109,7 +117,7 @@ class _Steps:
         return False
 
 
-def run_designs(config, devices, reduced=None, designs="tuned"):
+def run_designs(config, devices, reduced=None, designs="tuned", ex=None):
     """The designs of the run's variants: tuned for this body, or the papers'.
 
     Parameters
@@ -124,6 +132,8 @@ def run_designs(config, devices, reduced=None, designs="tuned"):
         ``tuned``: :func:`studies.analyses.tuning.tune_study` for the config's ``tuning.objective``
         (PT, PIB over the tuning speeds; SAT, SAIB per speed of ``track.speeds_kmh`` on the tuned
         PT, PIB); ``paper``: :func:`studies.analyses.tuning.paper_designs`.
+    ex : executor, optional
+        Where the controller searches run (:func:`studies.analyses.tuning.tune_study`).
 
     Returns
     -------
@@ -140,7 +150,8 @@ def run_designs(config, devices, reduced=None, designs="tuned"):
     if designs == "paper" or not names:
         return {"designs": designs, "objective": None,
                 "devices": paper_designs(config, names)}
-    tuned = tune_study(config, names, reduced=reduced, lqr_speeds_kmh=config.track.speeds_kmh)
+    tuned = tune_study(config, names, reduced=reduced, lqr_speeds_kmh=config.track.speeds_kmh,
+                       ex=ex)
     return {"designs": "tuned", "objective": tuned.objective, "devices": tuned.devices}
 
 
@@ -149,7 +160,25 @@ def _design(designs, name):
     return designs["devices"].get("PIB" if name == "LQG" else name)
 
 
-def run_study(config, out_dir, devices=DEVICES, mesh=True, designs="tuned"):
+def _timed(fn, *args):
+    """``(fn(*args), seconds)`` with one BLAS thread: a step of :func:`run_study`."""
+    from threadpoolctl import threadpool_limits
+
+    start = time.perf_counter()
+    with threadpool_limits(1):
+        value = fn(*args)
+    return value, time.perf_counter() - start
+
+
+def _ride(config, name, body, design):
+    return device_ride(config, name, reduced=body, spectra=True, realise=True, design=design)
+
+
+def _mode_counts(config, analysis):
+    return convergence_study(config, mesh=False, analysis=analysis, progress=False)
+
+
+def run_study(config, out_dir, devices=DEVICES, mesh=True, designs="tuned", workers=None):
     """Run every study of a configuration and write the report folder.
 
     Parameters
@@ -165,6 +194,9 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True, designs="tuned"):
         Include the mesh-convergence study (three solves).
     designs : {"tuned", "paper"}
         The device designs (:func:`run_designs`).
+    workers : int, optional
+        Processes for the steps that run side by side; default the cores there are (1: all
+        in this process, in turn).
 
     Returns
     -------
@@ -198,15 +230,27 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True, designs="tuned"):
             comparison = equivalent_beam_comparison(config, analysis)
     with steps("reduction"):
         body, _ = reduce_config(config, analysis=analysis)
-    with steps("designs"):
-        made = run_designs(config, devices, body, designs)
-    rides = {}
-    for name in devices:
-        with steps(name):
-            rides[name] = device_ride(config, name, reduced=body, spectra=True, realise=True,
-                                      design=_design(made, name))
-    with steps("convergence"):
-        convergence = convergence_study(config, mesh=mesh, analysis=analysis)
+    workers = max(1, os.cpu_count() or 1) if workers is None else int(workers)
+    with executor("local", workers=workers) as ex:
+        counts = ex.submit(_timed, _mode_counts, config, analysis)
+        meshes = ex.submit(_timed, mesh_convergence, config, analysis) if mesh else None
+        with steps("designs"):
+            made = run_designs(config, devices, body, designs, ex)
+        futures = {name: ex.submit(_timed, _ride, config, name, body, _design(made, name))
+                   for name in devices}
+        rides = {}
+        for name in devices:
+            with steps(name):
+                rides[name], seconds = futures[name].result()
+            steps.seconds[name] = seconds
+        with steps("convergence"):
+            convergence, seconds = counts.result()
+            if meshes is not None:
+                mesh_result, mesh_seconds = meshes.result()
+                convergence = dataclasses.replace(convergence, mesh=mesh_result,
+                                                  seconds=seconds + mesh_seconds)
+                seconds += mesh_seconds
+        steps.seconds["convergence"] = seconds
     results = RunResult(config=config, out=out, analysis=analysis,
                         modes=modes, comparison=comparison, reduced=body,
                         designs=made, devices=rides, convergence=convergence, seconds={})

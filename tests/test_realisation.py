@@ -82,6 +82,73 @@ def test_realised_force_is_reachable_and_a_damper_never_injects_power():
     assert 0.0 < np.mean(F != d) < 1.0
 
 
+def _step_by_step(system, gain, V, t, u, u_rate, damping, inertance):
+    """The realised loop as its definition reads: the full state advanced one step at a time.
+
+    xi_{k+1} = Phi xi_k + G0 u_k + G1 u_{k+1} + Gf F_k, x_k = xi_k + B_rate u_k, the demand
+    -K x_k and F_k the realisable force of the demand with the inerter loop solved
+    (coupling.semi_active.solve_realisable_force) at the force-free a_0 = V x'(F = 0).
+    """
+    from coupling.semi_active import solve_realisable_force
+
+    n_w = u.shape[1]
+    B = np.hstack([system.B_track + system.A @ system.B_rate, system.B_control])
+    Phi, G0, G1 = _first_order_hold(system.A, B, t[1] - t[0])
+    Gf = G0[:, n_w:] + G1[:, n_w:]
+    g = V @ system.B_control
+    xi = np.zeros(system.n_states)
+    forces, outputs = np.zeros((len(t), gain.shape[0])), np.zeros((len(t), len(system.C)))
+    for k in range(len(t)):
+        x = xi + system.B_rate @ u[k]
+        x_rate = system.A @ x + system.B_track @ u[k] + system.B_rate @ u_rate[k]
+        forces[k] = solve_realisable_force(-gain @ x, V @ x, V @ x_rate, g[0, 0] if len(g) == 1
+                                           else 0.0, damping, inertance)
+        outputs[k] = (system.C @ x + system.D_track @ u[k] + system.D_rate @ u_rate[k]
+                      + system.D_control @ forces[k])
+        if k + 1 < len(t):
+            xi = Phi @ xi + G0[:, :n_w] @ u[k] + G1[:, :n_w] @ u[k + 1] + Gf @ forces[k]
+    return forces, outputs
+
+
+@pytest.mark.parametrize("n_samples", [2, 127, 128, 1001])
+def test_the_realised_loop_equals_its_step_by_step_definition(n_samples):
+    # the loop runs on the law's three signals by superposition over blocks of 128 samples
+    # (coupling.simulate); the full-state recursion step by step is the reference. Rounding
+    # only: the two sum the same terms in another order (observed 3e-12 of the largest force
+    # over 1001 samples, asserted 1e-10); the clipping decisions are the same (a demand within
+    # rounding of a corner would differ by rounding too)
+    _, system, gain, V = saib()
+    t, u, u_rate = (a[:n_samples] for a in _track(600.0, seed=2))
+    real = simulate_semi_active(system, gain, V, t, u, u_rate, DAMPING, INERTANCE)
+    forces, outputs = _step_by_step(system, gain, V, t, u, u_rate, DAMPING, INERTANCE)
+    scale = np.abs(forces).max()
+    assert_allclose(real.forces, forces, rtol=0, atol=1e-10 * scale)
+    n_y = len(system.outputs)
+    size = np.abs(outputs).max(axis=0)
+    assert_allclose(real.response.outputs[:, :n_y] / size, outputs / size, rtol=0, atol=1e-10)
+    if n_samples > 100:
+        assert 0.0 < np.mean(real.forces[:, 0] != real.demanded[:, 0]) < 1.0  # limits act
+
+
+def test_a_damper_loop_of_two_actuators_equals_its_step_by_step_definition():
+    # two secondary-suspension dampers (the vectorised law of several actuators)
+    from coupling.state_space import acceleration, secondary_deflection_rate, vehicle_state_space
+    from coupling.vehicle import vehicle_matrices
+
+    v = saib()[0]
+    m = vehicle_matrices(v)
+    system = vehicle_state_space(m, [acceleration(12.25), secondary_deflection_rate(0),
+                                     secondary_deflection_rate(1)], m.actuator_matrix("secondary"))
+    V = system.C[[1, 2]]
+    gain = 2e4 * V + 10.0 * np.random.default_rng(1).standard_normal(V.shape)  # damper-like
+    t, u, u_rate = (a[:700] for a in _track(600.0, seed=3))
+    real = simulate_semi_active(system, gain, V, t, u, u_rate, (0.0, 3e4))
+    forces, outputs = _step_by_step(system, gain, V, t, u, u_rate, (0.0, 3e4), (0.0, 0.0))
+    assert_allclose(real.forces, forces, rtol=0, atol=1e-10 * np.abs(forces).max())
+    size = np.abs(outputs).max(axis=0)
+    assert_allclose(real.response.outputs[:, :3] / size, outputs / size, rtol=0, atol=1e-10)
+
+
 def _zoh_linear(system, gain, t, u, u_rate):
     """The sampled linear loop, force -K x_k held over each step, as one linear recursion."""
     n_w = u.shape[1]

@@ -6,6 +6,7 @@ them unchanged, every file must be complete, and the default run must work end t
 """
 
 import csv
+import dataclasses
 import json
 
 import numpy as np
@@ -118,6 +119,23 @@ def test_the_papers_designs_on_request(tmp_path):
     # the semi-active forces are realised whatever the design
     assert all(q is not None for q in results.devices["SAIB"].realisation)
     assert "the papers' designs" in (tmp_path / "report.md").read_text()
+
+
+def test_the_numbers_do_not_depend_on_the_processes_that_run_the_steps(tmp_path):
+    # side by side in worker processes or in turn in this one, each step runs with one BLAS
+    # thread: the same bits (a regression check of the run's plumbing, not of the physics)
+    def numbers(value):
+        if isinstance(value, dict):
+            return {k: numbers(v) for k, v in value.items() if k != "seconds"}
+        return [numbers(v) for v in value] if isinstance(value, list) else value
+
+    config = small_vehicle()
+    config = dataclasses.replace(config, track=dataclasses.replace(config.track,
+                                                                   speeds_kmh=[350.0]))
+    runs = [run_study(config, tmp_path / str(n), devices=("PIB", "SAIB"), mesh=False,
+                      designs="paper", workers=n) for n in (1, 2)]
+    one, two = (numbers(r.to_json()) for r in runs)
+    assert json.dumps(one, sort_keys=True) == json.dumps(two, sort_keys=True)
 
 
 def test_report_states_the_answers(small_run):

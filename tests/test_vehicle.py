@@ -12,6 +12,7 @@ from vehicles import PIB, PT, wang2022_vehicle
 from coupling.parameters import Device, beam_modal_carbody
 from coupling.pseudo_excitation import (
     frequency_response,
+    modal_form,
     pseudo_excitation_psd,
     transmissibility,
 )
@@ -105,6 +106,23 @@ def test_eigen_and_batched_solve_paths_agree():
     a = frequency_response(system, OMEGA, tau, method="eig")
     b = frequency_response(system, OMEGA, tau, method="solve")
     assert_spectra_close(a, b)
+
+
+def test_one_diagonalisation_serves_every_speed():
+    # modal_form keeps V^-1 B and C V: the responses at other delays (speeds) are those of a
+    # fresh solve, on both paths (the eigen path and the line-by-line solve)
+    v = wang2022_vehicle(PIB)
+    system = vehicle_state_space(vehicle_matrices(v), OUTPUTS)
+    for method in ("eig", "solve"):
+        form = modal_form(system, method)
+        assert (form.eigenvalues is None) == (method == "solve")
+        for kmh in (200.0, 350.0):
+            tau = delays(v, kmh / 3.6)
+            assert_allclose(frequency_response(form, OMEGA, tau),
+                            frequency_response(system, OMEGA, tau, method=method),
+                            rtol=0, atol=0)
+    # the default keeps the eigen path for this well-conditioned system
+    assert modal_form(system).eigenvalues is not None
 
 
 def test_a_uniform_track_lift_lifts_the_whole_vehicle():

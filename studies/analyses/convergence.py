@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from coupling.pseudo_excitation import pseudo_excitation_psd
+from coupling.pseudo_excitation import modal_form, pseudo_excitation_psd
 from coupling.spectral import frequency_grid, rms_from_psd, track_input_psd
 from coupling.state_space import modal_acceleration, vehicle_state_space
 from coupling.track import track_spectrum
@@ -164,16 +164,17 @@ def _mode_contributions(config, vehicle):
     x = vehicle.wheelset_x
     phi_centre = np.abs(body.shapes_at(0.5 * config.carbody.length)[:, 0])
     rows = []
+    form = modal_form(system)
     for kmh in config.track.speeds_kmh:
         v = kmh / 3.6
-        S = pseudo_excitation_psd(system, omega, track_input_psd(
+        S = pseudo_excitation_psd(form, omega, track_input_psd(
             track_spectrum(config.track.spectrum), omega, v, config.response.convention),
             (x - x[0]) / v)
         rows.append(rms_from_psd(omega, S, config.response.convention) * phi_centre)
     return np.array(rows).T
 
 
-def convergence_study(config, tolerance=0.01, mesh=True, analysis=None):
+def convergence_study(config, tolerance=0.01, mesh=True, analysis=None, progress=True):
     """Comfort against the number of elastic modes kept, with and without residual modes.
 
     Parameters
@@ -185,6 +186,8 @@ def convergence_study(config, tolerance=0.01, mesh=True, analysis=None):
         Also run the mesh-convergence study of the frequencies.
     analysis : studies.models.modes.ModalAnalysis, optional
         A solve of this config with at least ``carbody.reduction.n_modes`` modes.
+    progress : bool
+        A progress bar over the mode counts (tqdm, on a terminal).
 
     Returns
     -------
@@ -210,7 +213,7 @@ def convergence_study(config, tolerance=0.01, mesh=True, analysis=None):
 
     counts = np.arange(n_max + 1)
     plain, with_residual, residual_hz = [], [], []
-    for n in _progress(counts, len(counts), "mode counts"):
+    for n in _progress(counts, len(counts), "mode counts") if progress else counts:
         body = full.subset(np.arange(n))
         plain.append(_ride(fe_config, body))
         body_r = residual.extend(body, modes.shapes[:, :n], damping)

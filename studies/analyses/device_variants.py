@@ -26,7 +26,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from coupling.pseudo_excitation import output_covariance, transmissibility
+from coupling.pseudo_excitation import modal_form, output_covariance, transmissibility
 from coupling.realisation import realised_ride_to_error
 from coupling.ride import ride_study
 from coupling.semi_active import gaussian_power_statistics
@@ -129,16 +129,17 @@ def _power(system, omega, psd, delays, velocity_rows, force_rows):
     return out
 
 
-def _linear_ride(system, kmh, x, spectrum, response, n_points, omega):
-    """The PEM ride of one closed loop at one speed: the entries of :data:`_PER_SPEED`, PSD."""
-    ride = ride_study(system, x, spectrum, [kmh], response.band_hz, response.lines,
+def _linear_ride(form, kmh, x, spectrum, response, n_points, omega):
+    """The PEM ride of one closed loop (a ModalForm) at one speed: :data:`_PER_SPEED`, PSD."""
+    ride = ride_study(form, x, spectrum, [kmh], response.band_hz, response.lines,
                       response.convention)
-    forces = [i for i, o in enumerate(system.outputs) if o.startswith("control force")]
-    rates = list(range(n_points, len(system.outputs) - len(forces)))
+    outputs = form.system.outputs
+    forces = [i for i, o in enumerate(outputs) if o.startswith("control force")]
+    rates = list(range(n_points, len(outputs) - len(forces)))
     power = []
     if forces:
         v = kmh / 3.6
-        power = _power(system, omega, spectrum.temporal_psd(omega, v), (x - x[0]) / v, rates,
+        power = _power(form, omega, spectrum.temporal_psd(omega, v), (x - x[0]) / v, rates,
                        forces)
     values = {"rms_mps2": ride.rms[0, :n_points].tolist(),
               "sperling": ride.sperling[0].tolist(),
@@ -231,6 +232,13 @@ def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False,
     omega, _ = frequency_grid(r.band_hz, r.lines)
     psd_centre = []
     x = vehicle.wheelset_x
+    forms = {}  # one diagonalisation per distinct system (a passive one serves every speed)
+
+    def form_of(system):
+        if id(system) not in forms:
+            forms[id(system)] = modal_form(system)
+        return forms[id(system)]
+
     for k, (kmh, (system, error)) in enumerate(zip(speeds, systems, strict=True)):
         values["errors"].append(error)
         if system is None:
@@ -238,7 +246,7 @@ def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False,
                 values[key].append(None)
             psd_centre.append(None)
             continue
-        linear, psd = _linear_ride(system, kmh, x, spectrum, r, n_p, omega)
+        linear, psd = _linear_ride(form_of(system), kmh, x, spectrum, r, n_p, omega)
         for key, value in linear.items():
             values[key].append(value)
         psd_centre.append(psd.tolist())
@@ -259,6 +267,6 @@ def device_ride(config, name, reduced=None, speeds_kmh=None, spectra=False,
         if system is not None:  # |centre displacement| = |centre acceleration| / omega^2
             v = kmh / 3.6
             extra["transmissibility_centre"] = (
-                transmissibility(system, omega, (x - x[0]) / v, 0) / omega**2).tolist()
+                transmissibility(form_of(system), omega, (x - x[0]) / v, 0) / omega**2).tolist()
     return DeviceRide(device=name, kind=KINDS[name], speeds_kmh=[float(v) for v in speeds],
                       points=[{"name": n, "x": float(x)} for n, x in points], **values, **extra)

@@ -20,6 +20,7 @@ the PT and PIB tuned in the same call. The JSON written (``schema`` ``carbody.tu
 the other (studies.run.run_designs).
 """
 
+import contextlib
 import dataclasses
 import os
 import time
@@ -191,7 +192,8 @@ def _parameters(device):
     return {p: float(getattr(device, p)) for p in ("stiffness", "damping", "inertance")}
 
 
-def tune_study(config, devices=None, objective=None, reduced=None, lqr_speeds_kmh=None):
+def tune_study(config, devices=None, objective=None, reduced=None, lqr_speeds_kmh=None,
+               ex=None):
     """Every requested variant tuned on the configured vehicle.
 
     SAT and SAIB get LQR weights per speed (:func:`studies.analyses.controller_tuning.tune_lqr`) for
@@ -212,6 +214,9 @@ def tune_study(config, devices=None, objective=None, reduced=None, lqr_speeds_km
     lqr_speeds_kmh : sequence of float, km/h, optional
         Speeds of the LQR weights; default those of the passive tuning (``tuning.speeds_kmh``
         or ``track.speeds_kmh``).
+    ex : executor, optional
+        Where the controller searches run (studies.analyses.executor); default local
+        processes, one per search up to the cores there are.
 
     Returns
     -------
@@ -239,8 +244,10 @@ def tune_study(config, devices=None, objective=None, reduced=None, lqr_speeds_km
     tasks = [(config, name, reduced, speeds, _base(config, name, designs), kind)
              for name in TUNABLE if name in devices and name not in PASSIVE]
     # the controller searches are independent: one process each, up to the cores there are
-    workers = max(1, min(len(tasks), os.cpu_count() or 1))
-    with executor("local", workers=workers) as ex:
+    with contextlib.ExitStack() as stack:
+        if ex is None:
+            workers = max(1, min(len(tasks), os.cpu_count() or 1))
+            ex = stack.enter_context(executor("local", workers=workers))
         futures = [ex.submit(_controller_design, task) for task in tasks]
         for task, future in zip(tasks, futures, strict=True):
             designs[task[1]] = future.result()
