@@ -20,8 +20,8 @@ meshes (``mesh_import``) and plate test meshes (``plate_meshes``); shared pieces
 ``dofs``, ``assembly``, ``rigid_body``); free-free modes (``eigen``, with ARPACK or the block
 shift-invert Lanczos of ``block_lanczos``; the MKL PARDISO factorisation ``pardiso``; the memory
 a solve needs, checked before assembly, ``memory``), their labels
-(``labels``, ``shell_labels``) and the closed forms they are validated against
-(``closed_forms``, ``timoshenko_closed_forms``).
+(``labels``, ``shell_labels``), their comparison by the modal assurance criterion (``mac``) and
+the closed forms they are validated against (``closed_forms``, ``timoshenko_closed_forms``).
 """
 
 from .beam_euler_bernoulli import euler_bernoulli_matrices

@@ -15,6 +15,8 @@ Usage::
                                           the whole study: report folder (markdown, CSV, PNG)
     carbody sweep CONFIG --json OUT       speeds x devices x one parameter, cached, resumable
     carbody tune [CONFIG] --json OUT      device designs tuned for the configured body
+    carbody check [CONFIG] --golden FILE [--update]
+                                          the modes against a golden file (exit 1: regression)
 
 CONFIG is a YAML file (docs/config.md); without it the built-in default carbody is used.
 User errors (bad configuration, unwritable output) print one line ``error: ...`` and exit 2.
@@ -179,6 +181,26 @@ def _view(args):
     view_command(args)
 
 
+def _check(args):
+    from .analyses.frequency_check import (
+        check_modes,
+        format_check,
+        golden_record,
+        read_golden,
+        write_golden,
+    )
+
+    config = load_config(args.config)
+    if args.update:
+        record = golden_record(config)
+        write_golden(args.golden, record)
+        print(f"wrote {args.golden}: {len(record['modes'])} modes of {config.source}")
+        return 0
+    result = check_modes(config, read_golden(args.golden))
+    print(format_check(result))
+    return 0 if result.passed else 1
+
+
 def _write(path, data):
     try:
         write_json_atomic(path, data)
@@ -238,6 +260,14 @@ def _body_commands(commands):
     view.add_argument("--html", metavar="OUT", help="write one self-contained HTML file")
     view.add_argument("--port", type=int, help="port of the live server (127.0.0.1 only)")
     view.set_defaults(run=_view)
+
+    check = commands.add_parser("check", help="the modes against a golden file "
+                                              "(docs/regression.md); exit 1 on a regression")
+    check.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")
+    check.add_argument("--golden", required=True, metavar="FILE", help="the golden file (YAML)")
+    check.add_argument("--update", action="store_true",
+                       help="write FILE from the model instead of checking")
+    check.set_defaults(run=_check)
 
     config = commands.add_parser("config", help="print the configuration with all defaults")
     config.add_argument("config", nargs="?", help="YAML file (default: the built-in carbody)")
@@ -316,7 +346,7 @@ def _paper_commands(commands):
 
 
 def main(argv=None):
-    """Run the command line; return the exit status (0 ok, 2 user error)."""
+    """Run the command line; return the exit status (0 ok, 1 a failed check, 2 user error)."""
     parser = _parser()
     try:
         args = parser.parse_args(argv)
@@ -327,11 +357,11 @@ def main(argv=None):
         format="%(levelname)s: %(message)s",
     )
     try:
-        args.run(args)
+        status = args.run(args)
     except (ConfigError, UserError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    return 0
+    return int(status or 0)
 
 
 if __name__ == "__main__":
