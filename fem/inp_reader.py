@@ -1,0 +1,331 @@
+"""Abaqus / CalculiX input decks (``.inp``) read into a shell mesh with its sections and masses.
+
+What is read (keywords and parameters case-insensitive, ``**`` comments, data lines continued
+after a trailing comma):
+
+- ``*NODE``; ``*ELEMENT`` of types S3, S4, S4R (shells) and MASS, with ``ELSET``;
+- ``*NSET`` and ``*ELSET`` (ids, names of other sets, ``GENERATE``);
+- ``*SHELL SECTION`` (``ELSET``, ``MATERIAL``; the thickness), ``*MATERIAL``, ``*ELASTIC``
+  (isotropic E, nu), ``*DENSITY``;
+- ``*MASS`` (``ELSET`` of MASS elements: a translational mass at each of their nodes).
+
+What is refused, with its line: an element type carbody has no element for (S8R, S6, C3D8,
+B31, ...), a shell section with an ``OFFSET``, ``COMPOSITE`` or ``NODAL THICKNESS``, an
+anisotropic ``*ELASTIC``, a temperature-dependent property, ``*INCLUDE``, a node or element
+defined twice, a shell element without a section or a section without a material.
+
+What is ignored and listed (:attr:`Deck.ignored`, for the caller to warn with): the step
+(``*STEP`` to ``*END STEP``: carbody computes its own free-free modes), ``*HEADING``,
+``*BOUNDARY`` outside a step (a free-free body has none) and every other keyword not above.
+
+Why not meshio: it reads the nodes, elements and sets of an ``.inp`` but not its sections,
+materials or masses, which are what the stiffness and the mass need.
+"""
+
+import dataclasses
+import re
+from pathlib import Path
+
+import numpy as np
+
+from .properties import plate_section
+from .shell_mesh import ShellMesh
+
+__all__ = ["SHELL_TYPES", "UNITS", "Deck", "DeckError", "read_inp"]
+
+SHELL_TYPES = {"S3": 3, "S4": 4, "S4R": 4}
+# length, mass, stiffness (Pa) and density scale factors to SI of the deck's unit systems
+UNITS = {"m": (1.0, 1.0, 1.0, 1.0),  # m, kg, s, N, Pa
+         "mm": (1e-3, 1e3, 1e6, 1e12)}  # mm, t, s, N, MPa (t/mm^3)
+_READ = {"NODE", "ELEMENT", "NSET", "ELSET", "SHELL SECTION", "MATERIAL", "ELASTIC", "DENSITY",
+         "MASS"}
+_REFUSED = {"INCLUDE": "an included file is not read; paste it into the deck"}
+
+
+class DeckError(ValueError):
+    """A deck that cannot be read as it stands; the message names the line."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Deck:
+    """A shell carbody read from a deck, in SI units.
+
+    Attributes
+    ----------
+    mesh : fem.shell_mesh.ShellMesh
+        One group per ``*SHELL SECTION`` (its ``ELSET`` name).
+    sections : dict of str to fem.properties.ShellSection
+    node_masses : (n_nodes,) float, kg
+        Lumped translational masses (``*MASS``).
+    node_ids : (n_nodes,) int
+        The deck's node numbers, in the order of ``mesh.nodes``.
+    node_sets, element_sets : dict of str to (k,) int
+        Node indices (into ``mesh.nodes``) and the deck's element numbers of each set.
+    ignored : tuple of (int, str)
+        Line number and keyword of what was not read (module docstring).
+    """
+
+    mesh: ShellMesh
+    sections: dict
+    node_masses: np.ndarray
+    node_ids: np.ndarray
+    node_sets: dict
+    element_sets: dict
+    ignored: tuple
+
+
+def _blocks(text, name):
+    """(line, keyword, parameters, data rows) of each keyword of the deck."""
+    blocks, current, continued = [], None, False
+    for number, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if not line or line.startswith("**"):
+            continue
+        if line.startswith("*"):
+            parts = [p.strip() for p in line[1:].split(",")]
+            parameters = {}
+            for p in parts[1:]:
+                if p:
+                    key, _, value = p.partition("=")
+                    parameters[key.strip().upper()] = value.strip()
+            current = (number, parts[0].upper(), parameters, [])
+            blocks.append(current)
+            continued = False
+            continue
+        if current is None:
+            raise DeckError(f"{name}, line {number}: data before the first keyword")
+        fields = [f.strip() for f in line.split(",")]
+        if fields[-1] == "":
+            fields.pop()
+        if continued:  # the row above ended with a comma: this line goes on with it
+            current[3][-1][1].extend(fields)
+        else:
+            current[3].append((number, fields))
+        continued = line.endswith(",")
+    return blocks
+
+
+def _ints(fields, where):
+    try:
+        return [int(f) for f in fields if f != ""]
+    except ValueError:
+        raise DeckError(f"{where}: expected integers, got {', '.join(fields)}") from None
+
+
+def _floats(fields, where, count):
+    try:
+        values = [float(f) for f in fields if f != ""]
+    except ValueError:
+        raise DeckError(f"{where}: expected numbers, got {', '.join(fields)}") from None
+    if len(values) < count:
+        raise DeckError(f"{where}: expected {count} value(s), got {len(values)}")
+    return values
+
+
+def _set_members(rows, parameters, where, sets):
+    """The ids (or the members of named sets) of an *NSET / *ELSET block."""
+    members = []
+    for number, fields in rows:
+        at = f"{where.split(',')[0]}, line {number}"
+        if "GENERATE" in parameters:
+            start, stop, *step = _ints(fields, at)
+            members.extend(range(start, stop + 1, step[0] if step else 1))
+            continue
+        for f in fields:
+            if not f:
+                continue
+            if re.fullmatch(r"[-+]?\d+", f):
+                members.append(int(f))
+            elif f.upper() in sets:
+                members.extend(sets[f.upper()])
+            else:
+                raise DeckError(f"{at}: {f!r} is neither a number nor a set defined above")
+    return members
+
+
+def read_inp(path, units="m"):
+    """Read a shell carbody from an Abaqus / CalculiX deck.
+
+    Parameters
+    ----------
+    path : str or Path
+    units : {"m", "mm"}
+        The deck's unit system: ``m`` (m, kg, s, N, Pa) or ``mm`` (mm, t, s, N, MPa).
+
+    Returns
+    -------
+    Deck
+
+    Raises
+    ------
+    DeckError
+        What cannot be read, with its line (module docstring).
+    """
+    if units not in UNITS:
+        raise DeckError(f"units: must be one of {', '.join(UNITS)}, got {units!r}")
+    length, mass, stress, density = UNITS[units]
+    path = Path(path)
+    try:
+        text = path.read_text(errors="replace")
+    except OSError as e:
+        raise DeckError(f"{path}: cannot read ({e.strerror or e})") from e
+    name = path.name
+    node_ids, coordinates = [], []
+    elements = {}  # id -> (type, node ids)
+    element_sets, node_sets = {}, {}
+    materials, shell_sections, masses = {}, [], []
+    ignored, material, in_step = [], None, False
+    for number, keyword, parameters, rows in _blocks(text, name):
+        where = f"{name}, line {number}"
+        if keyword == "STEP":
+            in_step = True
+        if in_step:
+            ignored.append((number, keyword))
+            in_step = keyword != "END STEP"
+            continue
+        if keyword in _REFUSED:
+            raise DeckError(f"{where}: *{keyword}: {_REFUSED[keyword]}")
+        if keyword not in _READ:
+            ignored.append((number, keyword))
+            material = None
+            continue
+        if keyword == "NODE":
+            for n, fields in rows:
+                values = _floats(fields, f"{name}, line {n}", 4)
+                node_ids.append(int(values[0]))
+                coordinates.append(values[1:4])
+            if "NSET" in parameters:
+                node_sets.setdefault(parameters["NSET"].upper(), []).extend(
+                    int(_floats(f, name, 1)[0]) for _, f in rows)
+        elif keyword == "ELEMENT":
+            kind = parameters.get("TYPE", "").upper()
+            if kind not in SHELL_TYPES and kind != "MASS":
+                raise DeckError(f"{where}: *ELEMENT, TYPE={kind or '?'}: carbody reads the shell "
+                                f"elements {', '.join(SHELL_TYPES)} and MASS only")
+            size = SHELL_TYPES.get(kind, 1)
+            ids = []
+            for n, fields in rows:
+                values = _ints(fields, f"{name}, line {n}")
+                if len(values) != size + 1:
+                    raise DeckError(f"{name}, line {n}: a {kind} element has {size} node(s), got "
+                                    f"{len(values) - 1}")
+                if values[0] in elements:
+                    raise DeckError(f"{name}, line {n}: element {values[0]} defined twice")
+                elements[values[0]] = (kind, values[1:])
+                ids.append(values[0])
+            if "ELSET" in parameters:
+                element_sets.setdefault(parameters["ELSET"].upper(), []).extend(ids)
+        elif keyword == "NSET":
+            key = parameters.get("NSET", "").upper()
+            node_sets.setdefault(key, []).extend(_set_members(rows, parameters, where, node_sets))
+        elif keyword == "ELSET":
+            key = parameters.get("ELSET", "").upper()
+            element_sets.setdefault(key, []).extend(
+                _set_members(rows, parameters, where, element_sets))
+        elif keyword == "MATERIAL":
+            material = parameters.get("NAME", "").upper()
+            materials[material] = {"line": number}
+        elif keyword in ("ELASTIC", "DENSITY"):
+            if material is None:
+                raise DeckError(f"{where}: *{keyword} outside a *MATERIAL")
+            if parameters.get("TYPE", "ISOTROPIC").upper() != "ISOTROPIC":
+                raise DeckError(f"{where}: *ELASTIC, TYPE={parameters['TYPE']}: only isotropic "
+                                f"materials")
+            if len(rows) != 1:
+                raise DeckError(f"{where}: *{keyword}: one data line expected (temperature-"
+                                f"dependent properties are not read), got {len(rows)}")
+            count = 2 if keyword == "ELASTIC" else 1
+            materials[material][keyword] = _floats(rows[0][1], f"{name}, line {rows[0][0]}",
+                                                   count)[:count]
+        elif keyword == "SHELL SECTION":
+            for bad in ("OFFSET", "COMPOSITE", "NODAL THICKNESS"):
+                if bad in parameters:
+                    raise DeckError(f"{where}: *SHELL SECTION, {bad}: not modelled by carbody's "
+                                    f"shells (mid-surface, one homogeneous layer)")
+            if not rows:
+                raise DeckError(f"{where}: *SHELL SECTION without its thickness line")
+            thickness = _floats(rows[0][1], f"{name}, line {rows[0][0]}", 1)[0]
+            shell_sections.append((number, parameters.get("ELSET", "").upper(),
+                                   parameters.get("MATERIAL", "").upper(), thickness))
+        elif keyword == "MASS":
+            if not rows:
+                raise DeckError(f"{where}: *MASS without its value")
+            masses.append((number, parameters.get("ELSET", "").upper(),
+                           _floats(rows[0][1], f"{name}, line {rows[0][0]}", 1)[0]))
+    return _assemble(name, node_ids, coordinates, elements, node_sets, element_sets, materials,
+                     shell_sections, masses, ignored, (length, mass, stress, density))
+
+
+def _assemble(name, node_ids, coordinates, elements, node_sets, element_sets, materials,
+              shell_sections, masses, ignored, scales):
+    length, mass, stress, density = scales
+    ids = np.asarray(node_ids, int)
+    if len(ids) == 0:
+        raise DeckError(f"{name}: no *NODE")
+    if len(np.unique(ids)) != len(ids):
+        twice = ids[np.flatnonzero(np.bincount(ids - ids.min()) > 1)[0] + ids.min()]
+        raise DeckError(f"{name}: node {twice} defined twice")
+    index = {int(i): k for k, i in enumerate(ids)}
+
+    def nodes_of(element, at):
+        try:
+            return [index[n] for n in elements[element][1]]
+        except KeyError as e:
+            raise DeckError(f"{at}: element {element} uses node {e.args[0]}, not defined") from None
+
+    groups, sections, section_of = [], {}, {}
+    for line, elset, material, thickness in shell_sections:
+        at = f"{name}, line {line}"
+        if elset not in element_sets:
+            raise DeckError(f"{at}: *SHELL SECTION, ELSET={elset}: no such element set")
+        m = materials.get(material)
+        if m is None or "ELASTIC" not in m or "DENSITY" not in m:
+            raise DeckError(f"{at}: *SHELL SECTION, MATERIAL={material}: no such material with "
+                            f"*ELASTIC and *DENSITY")
+        (E, nu), (rho,) = m["ELASTIC"], m["DENSITY"]
+        sections[elset] = plate_section(E * stress, nu, rho * density, thickness * length)
+        g = len(groups)
+        groups.append(elset)
+        for e in element_sets[elset]:
+            if e in section_of:
+                raise DeckError(f"{at}: element {e} already has the section of "
+                                f"{groups[section_of[e]]}")
+            if elements.get(e, ("MASS",))[0] != "MASS":
+                section_of[e] = g
+    quads, quad_groups, triangles, triangle_groups = [], [], [], []
+    for e, (kind, _) in elements.items():
+        if kind == "MASS":
+            continue
+        if e not in section_of:
+            raise DeckError(f"{name}: {kind} element {e} has no *SHELL SECTION")
+        if SHELL_TYPES[kind] == 4:
+            quads.append(nodes_of(e, name))
+            quad_groups.append(section_of[e])
+        else:
+            triangles.append(nodes_of(e, name))
+            triangle_groups.append(section_of[e])
+    node_masses = np.zeros(len(ids))
+    for line, elset, value in masses:
+        if elset not in element_sets:
+            raise DeckError(f"{name}, line {line}: *MASS, ELSET={elset}: no such element set")
+        for e in element_sets[elset]:
+            if elements.get(e, ("",))[0] != "MASS":
+                raise DeckError(f"{name}, line {line}: *MASS, ELSET={elset}: element {e} is not "
+                                f"a MASS element")
+            node_masses[nodes_of(e, f"{name}, line {line}")] += value * mass
+    mesh = ShellMesh(
+        nodes=np.asarray(coordinates, float) * length,
+        quads=np.asarray(quads, np.intp).reshape(-1, 4),
+        triangles=np.asarray(triangles, np.intp).reshape(-1, 3),
+        quad_groups=np.asarray(quad_groups, np.intp),
+        triangle_groups=np.asarray(triangle_groups, np.intp),
+        group_names=tuple(groups),
+    )
+    unknown = {k: [index.get(n) for n in v] for k, v in node_sets.items()}
+    for key, members in unknown.items():
+        if any(m is None for m in members):
+            raise DeckError(f"{name}: *NSET {key} names a node that is not defined")
+    return Deck(mesh=mesh, sections=sections, node_masses=node_masses, node_ids=ids,
+                node_sets={k: np.asarray(v, np.intp) for k, v in unknown.items()},
+                element_sets={k: np.asarray(v, int) for k, v in element_sets.items()},
+                ignored=tuple(ignored))

@@ -1,0 +1,135 @@
+"""Abaqus / CalculiX decks read back (fem.inp_reader): the deck carbody writes gives carbody's
+own model again, and what the reader does not model is refused with its line or listed.
+
+Round trip: the exported deck of a shell body with windows, doors and end walls (quads and
+triangles, one section per panel group, a lumped mass added), read back, assembles to the same
+K and M to rounding (the deck prints 10 significant digits: relative 1e-10) and the same
+frequencies.
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+import scipy.sparse.linalg as sla
+from numpy.testing import assert_allclose
+
+from fem.eigen import free_free_modes
+from fem.inp_reader import DeckError, read_inp
+from fem.properties import plate_section
+from fem.shell import shell_model
+from fem.shell_carbody import extruded_carbody
+from studies.report.inp_deck import inp_deck
+
+ALUMINIUM = (70e9, 0.33, 2700.0)
+THICKNESS = {"floor": 0.006, "side": 0.004, "roof": 0.003, "end": 0.005}
+
+
+@pytest.fixture(scope="module")
+def body():
+    mesh = extruded_carbody(8.0, 2.0, 2.0, corner_radius=0.3, element_size=0.25, end_walls=True,
+                            windows={"count": 2, "width": 1.0, "height": 0.6, "sill": 0.9},
+                            doors={"count": 1, "width": 0.8, "height": 1.6, "first_x": 4.0})
+    # half the floor's quads split into triangles, so that S3 travels too
+    floor = np.flatnonzero(mesh.quad_groups == mesh.group_names.index("floor"))[::2]
+    q = mesh.quads[floor]
+    mesh = dataclasses.replace(
+        mesh, quads=np.delete(mesh.quads, floor, axis=0),
+        quad_groups=np.delete(mesh.quad_groups, floor),
+        triangles=np.vstack([mesh.triangles, q[:, [0, 1, 2]], q[:, [0, 2, 3]]]),
+        triangle_groups=np.concatenate([mesh.triangle_groups, mesh.quad_groups[floor],
+                                        mesh.quad_groups[floor]]))
+    sections = {g: plate_section(*ALUMINIUM, THICKNESS[g]) for g in mesh.group_names}
+    return mesh, sections
+
+
+def test_the_exported_deck_reads_back_to_the_same_matrices_and_modes(body, tmp_path):
+    mesh, sections = body
+    assert len(mesh.triangles) and len(mesh.quads)  # both element kinds travel
+    path = tmp_path / "body.inp"
+    text = inp_deck(mesh, sections, n_modes=10)
+    # a lumped mass of 250 kg on node 7, as a structures deck carries equipment
+    text = text.replace("*STEP", "*ELEMENT, TYPE=MASS, ELSET=BOX\n900001, 7\n*MASS, ELSET=BOX\n"
+                                 "250.0\n*STEP")
+    path.write_text(text)
+    deck = read_inp(path)
+    lumped = np.zeros(len(mesh.nodes))
+    lumped[6] = 250.0
+    ours = shell_model(mesh, sections, lumped)
+    read = shell_model(deck.mesh, deck.sections, deck.node_masses)
+    assert_allclose(deck.mesh.nodes, mesh.nodes, rtol=0, atol=1e-9)
+    for a, b in ((ours.K, read.K), (ours.M, read.M)):
+        assert sla.norm(a - b) <= 1e-9 * sla.norm(a)
+    assert deck.node_masses.sum() == 250.0
+    assert [k for _, k in deck.ignored] == ["HEADING", "STEP", "FREQUENCY", "END STEP"]
+    f_ours = free_free_modes(ours.K, ours.M, ours.rigid_body_modes(), 10).frequency_hz
+    f_read = free_free_modes(read.K, read.M, read.rigid_body_modes(), 10).frequency_hz
+    # coordinates and properties printed to 10 digits: frequencies agree to ~1e-10 (ARPACK's
+    # convergence ~1e-12 on top); 1e-8 asserted
+    assert_allclose(f_read, f_ours, rtol=1e-8)
+
+
+DECK = """*HEADING
+a 2 x 1 plate in mm, t, s
+** comment
+*NODE, NSET=ALL
+1, 0, 0, 0
+2, 1000, 0, 0
+3, 2000, 0, 0
+4, 0, 1000, 0
+5, 1000, 1000, 0
+6, 2000, 1000, 0
+*ELEMENT, TYPE=S4R, ELSET=PLATE
+1, 1, 2, 5, 4
+*ELEMENT, TYPE=S3, ELSET=PLATE
+2, 2, 3, 6
+3, 2, 6,
+5
+*NSET, NSET=SEAT, GENERATE
+4, 6, 1
+*ELSET, ELSET=ALL_SHELLS
+PLATE
+*MATERIAL, NAME=AL
+*ELASTIC
+70000, 0.33
+*DENSITY
+2.7e-9
+*SHELL SECTION, ELSET=ALL_SHELLS, MATERIAL=AL
+4.0
+*BOUNDARY
+1, 1, 6
+"""
+
+
+def test_a_deck_in_millimetres_reads_in_si_with_its_sets(tmp_path):
+    path = tmp_path / "plate.inp"
+    path.write_text(DECK)
+    deck = read_inp(path, units="mm")
+    assert_allclose(deck.mesh.nodes[:, 0], [0.0, 1.0, 2.0, 0.0, 1.0, 2.0])
+    s = deck.sections["ALL_SHELLS"]
+    # 70 000 MPa = 70 GPa, 2.7e-9 t/mm^3 = 2700 kg/m^3, 4 mm
+    assert_allclose([s.E, s.membrane_thickness, s.mass_per_area], [70e9, 0.004, 10.8])
+    assert deck.mesh.quads.tolist() == [[0, 1, 4, 3]]
+    assert deck.mesh.triangles.tolist() == [[1, 2, 5], [1, 5, 4]]  # the continued line joined
+    assert deck.node_sets["SEAT"].tolist() == [3, 4, 5]
+    assert [k for _, k in deck.ignored] == ["HEADING", "BOUNDARY"]
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    (("*ELEMENT, TYPE=S3, ELSET=PLATE", "*ELEMENT, TYPE=S6, ELSET=PLATE"),
+     r"plate.inp, line 13: \*ELEMENT, TYPE=S6: carbody reads the shell elements S3, S4, S4R"),
+    (("MATERIAL=AL\n", "MATERIAL=AL, OFFSET=SPOS\n"),
+     r"line 26: \*SHELL SECTION, OFFSET: not modelled"),
+    (("*ELSET, ELSET=ALL_SHELLS\nPLATE", "*ELSET, ELSET=ALL_SHELLS\nPLATES"),
+     r"line 20: 'PLATES' is neither a number nor a set defined above"),
+    (("2, 3, 6\n", "2, 3, 9\n"), r"element 2 uses node 9, not defined"),
+    (("*SHELL SECTION, ELSET=ALL_SHELLS", "*SHELL SECTION, ELSET=NONE"),
+     r"ELSET=NONE: no such element set"),
+    (("*HEADING", "*INCLUDE, INPUT=parts.inp\n*HEADING"), r"line 1: \*INCLUDE"),
+    (("70000, 0.33", "70000, 0.33\n71000, 0.33, 100.0"), r"one data line expected"),
+])
+def test_what_the_reader_does_not_model_is_refused_with_its_line(tmp_path, change, message):
+    path = tmp_path / "plate.inp"
+    path.write_text(DECK.replace(*change))
+    with pytest.raises(DeckError, match=message):
+        read_inp(path, units="mm")
