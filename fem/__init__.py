@@ -16,7 +16,8 @@ local frames (``frames``) and interpolation (``beam_interpolation``), section pr
 (``properties``, ``section_properties``), the beam body (``carbody``); shell elements
 (``shell_quad``, ``shell_triangle``), their assembly (``shell``), the parametric shell body
 (``shell_carbody``, its end walls ``shell_end_wall``), shell meshes (``shell_mesh``), imported
-meshes (``mesh_import``) and plate test meshes (``plate_meshes``); shared pieces (``mesh``,
+meshes (``mesh_import``), Abaqus/CalculiX decks (``inp_reader``) and plate test meshes
+(``plate_meshes``); shared pieces (``mesh``,
 ``dofs``, ``assembly``, ``rigid_body``); free-free modes (``eigen``, with ARPACK or the block
 shift-invert Lanczos of ``block_lanczos``; the MKL PARDISO factorisation ``pardiso``; the memory
 a solve needs, checked before assembly, ``memory``), their labels

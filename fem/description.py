@@ -102,7 +102,7 @@ class ShellDescription:
 
 @dataclass(frozen=True)
 class MeshDescription:
-    """An imported surface mesh, along x from 0, with one shell section per face group.
+    """An imported surface mesh or FE deck, along x from 0, with one shell section per group.
 
     Attributes
     ----------
@@ -110,11 +110,14 @@ class MeshDescription:
     sections : dict of str to fem.properties.ShellSection
         One per name of ``mesh.group_names``.
     point_masses : tuple of fem.carbody.PointMass
+    node_masses : (n_nodes,) float, kg, optional
+        Lumped translational masses at the nodes (a deck's ``*MASS``).
     """
 
     mesh: ShellMesh
     sections: dict[str, ShellSection]
     point_masses: tuple[PointMass, ...] = ()
+    node_masses: np.ndarray | None = None
 
 
 def shell_total_mass(mesh, sections, frame_section=None, point_masses=()):
@@ -210,6 +213,8 @@ def carbody_model(description, n_modes=None, solver="auto"):
     if isinstance(d, MeshDescription):
         check_memory(d.mesh)
         equipment = patch_masses(d.mesh.nodes, d.point_masses) if d.point_masses else None
+        if d.node_masses is not None:
+            equipment = d.node_masses if equipment is None else equipment + d.node_masses
         return shell_model(d.mesh, d.sections, equipment)
     raise ValueError(f"not a carbody description: {type(d).__name__}")
 

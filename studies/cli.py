@@ -45,7 +45,7 @@ def _report(text, data, json_path):
         print(f"\nwrote {json_path}")
 
 
-def _shell_config(path, command, models=("shell", "mesh")):
+def _shell_config(path, command, models=("shell", "mesh", "deck")):
     """The configuration of a shell-only command; a beam body is a user error."""
     config = load_config(path)
     if config.carbody.model not in models:

@@ -161,8 +161,8 @@ def test_config_to_dict_lists_every_key():
     plain = config_to_dict(parse_config(FULL))
     assert set(plain) == {"carbody", "analysis", "vehicle", "track", "response", "sweep",
                           "tuning"}
-    assert set(plain["carbody"]) == {"length", "model", "beam", "shell", "mesh", "point_masses",
-                                     "reduction"}
+    assert set(plain["carbody"]) == {"length", "model", "beam", "shell", "mesh", "deck",
+                                     "point_masses", "reduction"}
     assert set(PROPERTY_KEYS) <= set(plain["carbody"]["beam"])
     assert set(plain["carbody"]["beam"]["sections"][2]) == {"x", *PROPERTY_KEYS}
     assert plain["carbody"]["point_masses"][1]["inertia"] == [0.0, 0.0, 0.0]
@@ -363,7 +363,7 @@ def test_theory_enumeration():
 
 def test_unknown_model():
     rejects(carbody(model="solid"),
-            r"^carbody\.model: must be one of 'beam', 'shell', 'mesh', got 'solid'$")
+            r"^carbody\.model: must be one of 'beam', 'shell', 'mesh', 'deck', got 'solid'$")
 
 
 @pytest.mark.parametrize("x", [-0.1, 24.6])

@@ -12,6 +12,7 @@ import dataclasses
 import numpy as np
 import pytest
 import scipy.sparse.linalg as sla
+import yaml
 from numpy.testing import assert_allclose
 
 from fem.eigen import free_free_modes
@@ -133,3 +134,42 @@ def test_what_the_reader_does_not_model_is_refused_with_its_line(tmp_path, chang
     path.write_text(DECK.replace(*change))
     with pytest.raises(DeckError, match=message):
         read_inp(path, units="mm")
+
+
+SOLID_BODY = {"length": 12.0, "model": "shell", "shell": {
+    "width": 2.8, "height": 2.6, "corner_radius": 0.3,
+    "thickness": {"floor": 0.006, "side": 0.004, "roof": 0.003, "end": 0.004},
+    "material": {"E": 70.0e9, "nu": 0.33, "rho": 2700.0}, "end_walls": True,
+    "element_size": 0.4, "windows": {"count": 4, "width": 1.0, "height": 0.8, "sill": 1.0}}}
+
+
+def test_a_deck_body_has_the_modes_of_the_body_it_was_written_from(tmp_path, caplog):
+    # carbody.model: deck on the exported deck of a shell body: the same mesh and sections,
+    # so the same modes (10-digit deck: 1e-8), and one warning lists what was not read
+    from studies.cli import main
+    from studies.config import ConfigError, load_config, parse_config
+    from studies.models.modes import modal_analysis
+
+    def deck_yaml(deck):
+        path = tmp_path / "deck.yaml"
+        path.write_text(yaml.safe_dump({"carbody": {"model": "deck", "deck": deck},
+                                        "analysis": {"n_modes": 8}}))
+        return path
+
+    (tmp_path / "shell.yaml").write_text(yaml.safe_dump({"carbody": SOLID_BODY,
+                                                         "analysis": {"n_modes": 8}}))
+    assert main(["export-inp", str(tmp_path / "shell.yaml"), str(tmp_path / "body.inp")]) == 0
+    shell = modal_analysis(parse_config({"carbody": SOLID_BODY, "analysis": {"n_modes": 8}}))
+    config = load_config(deck_yaml({"file": "body.inp"}))
+    assert config.carbody.length == pytest.approx(12.0, rel=1e-9)
+    deck = modal_analysis(config)
+    assert_allclose(deck.modes.frequency_hz, shell.modes.frequency_hz, rtol=1e-8)
+    assert deck.modes.labels == shell.modes.labels
+    assert "not read" in caplog.text and "*STEP" in caplog.text
+    for deck, message in (({"file": "none.inp"}, "carbody.deck.file: .*none.inp: cannot read"),
+                          ({"file": "body.inp", "format": "bdf"},
+                           "carbody.deck.format: must be one of inp"),
+                          ({"file": "body.inp", "units": "inch"},
+                           "carbody.deck.units: .*inch")):
+        with pytest.raises(ConfigError, match=message):
+            load_config(deck_yaml(deck))

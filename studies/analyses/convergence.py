@@ -279,10 +279,10 @@ def mesh_convergence(config, analysis=None, n_tracked=6):
     Returns
     -------
     MeshConvergence or None
-        None for an imported mesh (it cannot be refined).
+        None for an imported mesh or deck (it cannot be refined).
     """
     model = config.carbody.model
-    if model == "mesh":
+    if model in ("mesh", "deck"):
         return None
     factors = (0.25, 0.5, 1.0) if model == "beam" else (1.0, 2 ** 0.5, 2.0)
     runs = []

@@ -12,7 +12,7 @@ from fem.carbody import THEORIES, PointMass
 
 from .reduction import ReductionConfig
 from .schema import Check, Field, between, fail, nonnegative, one_of, positive
-from .shell import MeshConfig, ShellConfig
+from .shell import DeckConfig, MeshConfig, ShellConfig
 
 __all__ = [
     "CARBODY_SPECS", "MAX_ELEMENTS", "MAX_MODES", "MODELS", "PROPERTY_KEYS", "AnalysisConfig",
@@ -22,7 +22,7 @@ __all__ = [
 PROPERTY_KEYS = ("EI_vertical", "EI_lateral", "GJ", "EA", "mass_per_length",
                  "shear_stiffness_vertical", "shear_stiffness_lateral",
                  "rotary_inertia_vertical", "rotary_inertia_lateral", "polar_inertia")
-MODELS = ("beam", "shell", "mesh")
+MODELS = ("beam", "shell", "mesh", "deck")
 PLANNED_MODELS = ()
 MAX_ELEMENTS = 2_000_000
 MAX_MODES = 1000
@@ -79,10 +79,11 @@ class CarbodyConfig:
     """The carbody: length (m), model kind, beam properties and point masses."""
 
     length: float = 24.5
-    model: str = "beam"                          # "shell" and "mesh" are planned
+    model: str = "beam"                          # beam, shell, mesh or deck
     beam: BeamConfig = BeamConfig()
     shell: ShellConfig = ShellConfig()
     mesh: MeshConfig = MeshConfig()
+    deck: DeckConfig = DeckConfig()
     point_masses: tuple[PointMass, ...] = ()
     reduction: ReductionConfig = ReductionConfig()
 
@@ -124,6 +125,7 @@ CARBODY_SPECS: dict[type, tuple[Field, ...]] = {
         Field("beam", BeamConfig),
         Field("shell", ShellConfig),
         Field("mesh", MeshConfig),
+        Field("deck", DeckConfig),
         Field("point_masses", ("list", PointMass)),
         Field("reduction", ReductionConfig),
     ),

@@ -14,7 +14,8 @@ import numpy as np
 from ..errors import ConfigError
 from .schema import config_path
 
-__all__ = ["LENGTH_TOLERANCE", "configured_mesh", "mesh_body_length", "mesh_extent"]
+__all__ = ["LENGTH_TOLERANCE", "body_length_from_extent", "configured_mesh", "mesh_body_length",
+           "mesh_extent"]
 
 # Relative agreement asked of a carbody.length given for a mesh body with the mesh's extent:
 # coordinates printed to 7 significant digits (float32 STL, many OBJ writers) are exact to
@@ -91,16 +92,26 @@ def mesh_body_length(config, length_given):
         If the mesh cannot be read, or the given length is not the mesh's.
     """
     mesh, path = configured_mesh(config)
+    return body_length_from_extent(config, length_given, mesh, f"the mesh in {path.name}",
+                                   "mesh")
+
+
+def body_length_from_extent(config, length_given, mesh, what, model):
+    """``config`` with ``carbody.length`` set to the x extent of an imported ``mesh``.
+
+    ``what`` names the mesh in messages (``"the mesh in plate.obj"``), ``model`` is the
+    ``carbody.model`` whose file it is (``mesh`` or ``deck``).
+    """
     x_min, x_max = mesh_extent(mesh)
     extent = x_max - x_min
     if not extent > 0.0:
-        raise ConfigError(f"carbody.mesh.file: the mesh in {path.name} has no extent along x "
+        raise ConfigError(f"carbody.{model}.file: {what} has no extent along x "
                           f"(every node at x = {x_min:g} m); the body axis is x")
     given = config.carbody.length
     if length_given and abs(given - extent) > LENGTH_TOLERANCE * extent:
         raise ConfigError(
-            f"carbody.length: {given!r} m, but the mesh in {path.name} spans {extent:.9g} m "
+            f"carbody.length: {given!r} m, but {what} spans {extent:.9g} m "
             f"along x (x = {x_min:.9g} to {x_max:.9g} m); leave carbody.length out for "
-            f"carbody.model: mesh (it is the mesh's extent) or give {extent:.9g}")
+            f"carbody.model: {model} (it is the {model}'s extent) or give {extent:.9g}")
     body = dataclasses.replace(config.carbody, length=extent)
     return dataclasses.replace(config, carbody=body)

@@ -12,6 +12,9 @@ from dataclasses import dataclass
 from .schema import Field, between, fail, nonnegative, one_of, positive
 
 __all__ = [
+    "DECK_FORMATS",
+    "DECK_UNITS",
+    "DeckConfig",
     "MeshConfig",
     "MeshGroupConfig",
     "MaterialConfig",
@@ -131,6 +134,26 @@ class MeshGroupConfig:
     nonstructural_mass: float = 0.0
 
 
+DECK_FORMATS = ("inp",)
+DECK_UNITS = ("m", "mm")
+
+
+@dataclass(frozen=True)
+class DeckConfig:
+    """An FE deck of the carbody (``carbody.model: deck``): nodes, shells, sections, masses.
+
+    ``file`` is relative to the config file's folder; ``format`` is the deck's (``inp``:
+    Abaqus / CalculiX; empty: from the file's suffix); ``units`` its unit system, ``m`` (m, kg,
+    s, N, Pa) or ``mm`` (mm, t, s, N, MPa). What the deck holds and carbody reads:
+    fem.inp_reader. Like an imported mesh, the body's axis is x and ``carbody.length`` is the
+    deck's extent along x.
+    """
+
+    file: str = ""
+    format: str = ""
+    units: str = "m"
+
+
 @dataclass(frozen=True)
 class MeshConfig:
     """An imported surface mesh (``carbody.model: mesh``): one shell element per face.
@@ -161,6 +184,13 @@ SHELL_SPECS = {
         Field("name", "str"),
         Field("thickness", "float", positive),
         Field("nonstructural_mass", "float", nonnegative),
+    ),
+    DeckConfig: (
+        Field("file", "str"),
+        Field("format", "str", lambda v: None if v in ("", *DECK_FORMATS) else
+              f"must be one of {', '.join(DECK_FORMATS)} (or left out: from the file's "
+              f"suffix)"),
+        Field("units", "str", one_of(DECK_UNITS)),
     ),
     MeshConfig: (
         Field("file", "str"),

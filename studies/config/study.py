@@ -29,6 +29,7 @@ import yaml
 
 from ..errors import ConfigError
 from .carbody import CARBODY_SPECS, AnalysisConfig, CarbodyConfig, check_carbody
+from .deck_file import deck_body_length
 from .mesh_file import mesh_body_length
 from .reduction import REDUCTION_SPECS
 from .schema import Field, build_dataclass, did_you_mean, fail
@@ -133,9 +134,12 @@ def parse_config(data: object, source: str = "<string>") -> Config:
     if not isinstance(data, Mapping):
         raise fail(source, "the top level must be a mapping with keys carbody, analysis", data)
     config = dataclasses.replace(build_dataclass(Config, data, "", SPECS), source=str(source))
+    carbody = data.get("carbody")
+    length_given = isinstance(carbody, Mapping) and "length" in carbody
     if config.carbody.model == "mesh":  # the length is the mesh's extent along x
-        carbody = data.get("carbody")
-        config = mesh_body_length(config, isinstance(carbody, Mapping) and "length" in carbody)
+        config = mesh_body_length(config, length_given)
+    elif config.carbody.model == "deck":  # the same for a deck
+        config = deck_body_length(config, length_given)
     check_carbody(config)
     return config
 

@@ -80,6 +80,10 @@ def carbody_description(config):
         from .shell import mesh_description
 
         return mesh_description(config)
+    if body.model == "deck":
+        from .shell import deck_description
+
+        return deck_description(config)
     section, station_x = beam_section(body.beam)
     return BeamDescription(body.length, body.beam.elements, section, theory=body.beam.theory,
                            point_masses=body.point_masses, station_x=station_x)

@@ -20,7 +20,7 @@ from ..config.mesh_file import LENGTH_TOLERANCE, configured_mesh, mesh_extent
 from ..config.shell import PANEL_GROUPS
 from ..errors import ConfigError
 
-__all__ = ["mesh_description", "shell_description", "shell_sections"]
+__all__ = ["deck_description", "mesh_description", "shell_description", "shell_sections"]
 
 log = logging.getLogger(__name__)
 
@@ -128,3 +128,29 @@ def mesh_description(config):
         nsm = g.nonstructural_mass if g else mc.nonstructural_mass
         sections[name] = plate_section(m.E, m.nu, m.rho, t, nsm)
     return MeshDescription(mesh, sections, config.carbody.point_masses)
+
+
+def deck_description(config):
+    """The description of an FE deck body (``carbody.model: deck``, fem.inp_reader).
+
+    The deck's sections, materials and lumped masses as read; ``carbody.point_masses`` are
+    added. Shifted along x to start at x = 0, like an imported mesh.
+
+    Returns
+    -------
+    fem.description.MeshDescription
+    """
+    from ..config.deck_file import configured_deck
+
+    deck, path = configured_deck(config)
+    mesh = deck.mesh
+    x_min, x_max = mesh_extent(mesh)
+    length = config.carbody.length
+    if abs((x_max - x_min) - length) > LENGTH_TOLERANCE * length:
+        raise ConfigError(f"carbody.length: {length!r} m, but the deck {path.name} spans "
+                          f"{x_max - x_min:.9g} m along x (parse_config sets it; the file may "
+                          f"have changed since)")
+    if x_min != 0.0:
+        log.info("%s: deck shifted by %g m along x to start at x = 0", path.name, -x_min)
+        mesh = dataclasses.replace(mesh, nodes=mesh.nodes - np.array([x_min, 0.0, 0.0]))
+    return MeshDescription(mesh, deck.sections, config.carbody.point_masses, deck.node_masses)

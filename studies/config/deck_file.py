@@ -1,0 +1,80 @@
+"""The FE deck of ``carbody.model: deck``: read once, its extent along x is the body length.
+
+As for an imported mesh (studies.config.mesh_file), the deck's body lies along x;
+:func:`deck_body_length` sets ``carbody.length`` to its extent when the configuration is read.
+What the deck holds that carbody does not model is refused by fem.inp_reader with its line, or
+listed in one warning per reading.
+"""
+
+import functools
+import logging
+from pathlib import Path
+
+from ..errors import ConfigError
+from .mesh_file import body_length_from_extent
+from .schema import config_path
+
+__all__ = ["configured_deck", "deck_body_length"]
+
+log = logging.getLogger(__name__)
+
+
+@functools.lru_cache(maxsize=4)
+def _read_deck(path, kind, units, _stamp):
+    """The deck of a file (cached on path, format, units, mtime and size)."""
+    from fem.inp_reader import DeckError, read_inp
+
+    try:
+        deck = read_inp(path, units=units)
+    except DeckError as e:
+        raise ConfigError(f"carbody.deck.file: {e}") from e
+    if deck.ignored:
+        kinds = {}
+        for line, keyword in deck.ignored:
+            kinds.setdefault(keyword, []).append(line)
+        listed = "; ".join(f"*{k} (line{'s' if len(v) > 1 else ''} "
+                           f"{', '.join(map(str, v[:5]))}{', ...' if len(v) > 5 else ''})"
+                           for k, v in kinds.items())
+        log.warning("%s: not read (carbody models no such thing in a free-free body): %s",
+                    Path(path).name, listed)
+    return deck
+
+
+def configured_deck(config):
+    """The deck of ``carbody.deck.file`` as read, and its path.
+
+    Returns
+    -------
+    deck : fem.inp_reader.Deck
+    path : pathlib.Path
+
+    Raises
+    ------
+    ConfigError
+        No file, a format carbody does not read, or a deck it cannot read (naming the line).
+    """
+    dc = config.carbody.deck
+    if not dc.file:
+        raise ConfigError("carbody.deck.file: required for carbody.model: deck, got ''")
+    path = Path(config_path(config, dc.file))
+    kind = dc.format or path.suffix.lower().lstrip(".")
+    if kind != "inp":
+        raise ConfigError(f"carbody.deck.format: carbody reads inp decks (Abaqus, CalculiX); "
+                          f"got {kind!r} from {'the key' if dc.format else path.name}")
+    try:
+        stat = path.stat()
+        stamp = (stat.st_mtime_ns, stat.st_size)
+    except OSError:
+        stamp = None  # read_inp reports the missing file
+    return _read_deck(str(path), kind, dc.units, stamp), path
+
+
+def deck_body_length(config, length_given):
+    """The configuration of a deck body with ``carbody.length`` set to the deck's x extent.
+
+    ``length_given``: whether the file sets ``carbody.length``; if so it must equal the extent
+    to studies.config.mesh_file.LENGTH_TOLERANCE (relative).
+    """
+    deck, path = configured_deck(config)
+    return body_length_from_extent(config, length_given, deck.mesh, f"the deck {path.name}",
+                                   "deck")
