@@ -7,7 +7,18 @@ after a trailing comma):
 - ``*NSET`` and ``*ELSET`` (ids, names of other sets, ``GENERATE``);
 - ``*SHELL SECTION`` (``ELSET``, ``MATERIAL``; the thickness), ``*MATERIAL``, ``*ELASTIC``
   (isotropic E, nu), ``*DENSITY``;
-- ``*MASS`` (``ELSET`` of MASS elements: a translational mass at each of their nodes).
+- ``*MASS`` (``ELSET`` of MASS elements: a translational mass at each of their nodes);
+- couplings, as the nodes an attachment point of carbody moves with (reduction.attachment):
+  ``*COUPLING`` (``CONSTRAINT NAME``, ``REF NODE``, ``SURFACE``) with ``*DISTRIBUTING`` or
+  ``*KINEMATIC`` and its node ``*SURFACE`` (``TYPE=NODE``), ``*DISTRIBUTING COUPLING``
+  (``ELSET`` of one DCOUP3D element, whose node is the reference; the data lines' weights are
+  not used) and ``*KINEMATIC COUPLING`` (``REF NODE``). A coupling's reference node carries no
+  element, so it is not a node of the model; a mass on it is spread equally over the coupled
+  nodes (of the first coupling on that node). A kinematic coupling's rigid constraint is not added to the structure (the patch it
+  makes rigid stays elastic): listed with the ignored keywords.
+
+Nodes that no shell element uses are dropped (they would carry no stiffness), the others keep
+their order.
 
 What is refused, with its line: an element type carbody has no element for (S8R, S6, C3D8,
 B31, ...), a shell section with an ``OFFSET``, ``COMPOSITE`` or ``NODAL THICKNESS``, an
@@ -31,14 +42,15 @@ import numpy as np
 from .properties import plate_section
 from .shell_mesh import ShellMesh
 
-__all__ = ["SHELL_TYPES", "UNITS", "Deck", "DeckError", "read_inp"]
+__all__ = ["SHELL_TYPES", "UNITS", "Coupling", "Deck", "DeckError", "read_inp"]
 
 SHELL_TYPES = {"S3": 3, "S4": 4, "S4R": 4}
 # length, mass, stiffness (Pa) and density scale factors to SI of the deck's unit systems
 UNITS = {"m": (1.0, 1.0, 1.0, 1.0),  # m, kg, s, N, Pa
          "mm": (1e-3, 1e3, 1e6, 1e12)}  # mm, t, s, N, MPa (t/mm^3)
 _READ = {"NODE", "ELEMENT", "NSET", "ELSET", "SHELL SECTION", "MATERIAL", "ELASTIC", "DENSITY",
-         "MASS"}
+         "MASS", "SURFACE", "COUPLING", "DISTRIBUTING", "KINEMATIC", "DISTRIBUTING COUPLING",
+         "KINEMATIC COUPLING"}
 _REFUSED = {"INCLUDE": "an included file is not read; paste it into the deck"}
 
 
@@ -60,7 +72,11 @@ class Deck:
     node_ids : (n_nodes,) int
         The deck's node numbers, in the order of ``mesh.nodes``.
     node_sets, element_sets : dict of str to (k,) int
-        Node indices (into ``mesh.nodes``) and the deck's element numbers of each set.
+        Node indices (into ``mesh.nodes``; nodes of the model only) and the deck's element
+        numbers of each set.
+    couplings : dict of str to Coupling
+        By constraint name (``*COUPLING``), element set (``*DISTRIBUTING COUPLING``) or
+        ``REF_<node>`` (``*KINEMATIC COUPLING``).
     ignored : tuple of (int, str)
         Line number and keyword of what was not read (module docstring).
     """
@@ -72,6 +88,21 @@ class Deck:
     node_sets: dict
     element_sets: dict
     ignored: tuple
+    couplings: dict = dataclasses.field(default_factory=dict)
+
+
+@dataclasses.dataclass(frozen=True)
+class Coupling:
+    """A coupling of the deck.
+
+    ``kind`` (``distributing`` or ``kinematic``), the reference node's position (3,) m and
+    number, and the coupled nodes (indices into the mesh's nodes).
+    """
+
+    kind: str
+    reference: np.ndarray
+    reference_id: int
+    nodes: np.ndarray
 
 
 def _blocks(text, name):
@@ -174,6 +205,7 @@ def read_inp(path, units="m"):
     elements = {}  # id -> (type, node ids)
     element_sets, node_sets = {}, {}
     materials, shell_sections, masses = {}, [], []
+    surfaces, couplings, coupling = {}, [], None
     ignored, material, in_step = [], None, False
     for number, keyword, parameters, rows in _blocks(text, name):
         where = f"{name}, line {number}"
@@ -199,9 +231,9 @@ def read_inp(path, units="m"):
                     int(_floats(f, name, 1)[0]) for _, f in rows)
         elif keyword == "ELEMENT":
             kind = parameters.get("TYPE", "").upper()
-            if kind not in SHELL_TYPES and kind != "MASS":
+            if kind not in SHELL_TYPES and kind not in ("MASS", "DCOUP3D"):
                 raise DeckError(f"{where}: *ELEMENT, TYPE={kind or '?'}: carbody reads the shell "
-                                f"elements {', '.join(SHELL_TYPES)} and MASS only")
+                                f"elements {', '.join(SHELL_TYPES)}, MASS and DCOUP3D only")
             size = SHELL_TYPES.get(kind, 1)
             ids = []
             for n, fields in rows:
@@ -252,20 +284,82 @@ def read_inp(path, units="m"):
                 raise DeckError(f"{where}: *MASS without its value")
             masses.append((number, parameters.get("ELSET", "").upper(),
                            _floats(rows[0][1], f"{name}, line {rows[0][0]}", 1)[0]))
-    return _assemble(name, node_ids, coordinates, elements, node_sets, element_sets, materials,
-                     shell_sections, masses, ignored, (length, mass, stress, density))
+        elif keyword == "SURFACE":
+            if parameters.get("TYPE", "ELEMENT").upper() != "NODE":
+                ignored.append((number, "SURFACE, TYPE=ELEMENT"))
+                continue
+            surfaces[parameters.get("NAME", "").upper()] = [r[1][:1] for r in rows]
+        elif keyword == "COUPLING":
+            coupling = {"line": number, "name": parameters.get("CONSTRAINT NAME", "").upper(),
+                        "ref": parameters.get("REF NODE", ""), "kind": None,
+                        "members": ("SURFACE", parameters.get("SURFACE", "").upper())}
+            couplings.append(coupling)
+        elif keyword in ("DISTRIBUTING", "KINEMATIC"):
+            if coupling is None or coupling["kind"] is not None:
+                raise DeckError(f"{where}: *{keyword} without the *COUPLING it belongs to")
+            coupling["kind"] = keyword.lower()
+            if keyword == "KINEMATIC":
+                ignored.append((number, "KINEMATIC (its rigid constraint)"))
+        elif keyword in ("DISTRIBUTING COUPLING", "KINEMATIC COUPLING"):
+            kind = keyword.split()[0].lower()
+            members = [r[1][:1] for r in rows]
+            if kind == "distributing":
+                elset = parameters.get("ELSET", "").upper()
+                couplings.append({"line": number, "name": elset, "ref": ("ELSET", elset),
+                                  "kind": kind, "members": ("LIST", members)})
+            else:
+                ref = parameters.get("REF NODE", "")
+                couplings.append({"line": number, "name": f"REF_{ref}", "ref": ref,
+                                  "kind": kind, "members": ("LIST", members)})
+                ignored.append((number, "KINEMATIC COUPLING (its rigid constraint)"))
+    parts = (node_ids, coordinates, elements, node_sets, element_sets, materials,
+             shell_sections, masses, surfaces, couplings)
+    return _assemble(name, parts, ignored, (length, mass, stress, density))
 
 
-def _assemble(name, node_ids, coordinates, elements, node_sets, element_sets, materials,
-              shell_sections, masses, ignored, scales):
+def _coupled_nodes(name, c, surfaces, node_sets):
+    """Deck node ids of a coupling's coupled nodes."""
+    where = f"{name}, line {c['line']}"
+    kind, spec = c["members"]
+    if kind == "SURFACE":
+        if spec not in surfaces:
+            raise DeckError(f"{where}: *COUPLING, SURFACE={spec}: no such node surface")
+        spec = surfaces[spec]
+    members = []
+    for (f,) in (m for m in spec if m):
+        if re.fullmatch(r"[-+]?\d+", f):
+            members.append(int(f))
+        elif f.upper() in node_sets:
+            members.extend(node_sets[f.upper()])
+        else:
+            raise DeckError(f"{where}: coupling {c['name']}: {f!r} is neither a node nor a node "
+                            f"set")
+    return members
+
+
+def _assemble(name, parts, ignored, scales):
+    (node_ids, coordinates, elements, node_sets, element_sets, materials, shell_sections,
+     masses, surfaces, couplings) = parts
     length, mass, stress, density = scales
-    ids = np.asarray(node_ids, int)
-    if len(ids) == 0:
+    all_ids = np.asarray(node_ids, int)
+    if len(all_ids) == 0:
         raise DeckError(f"{name}: no *NODE")
-    if len(np.unique(ids)) != len(ids):
-        twice = ids[np.flatnonzero(np.bincount(ids - ids.min()) > 1)[0] + ids.min()]
+    if len(np.unique(all_ids)) != len(all_ids):
+        twice = all_ids[np.flatnonzero(np.bincount(all_ids - all_ids.min()) > 1)[0]
+                        + all_ids.min()]
         raise DeckError(f"{name}: node {twice} defined twice")
+    defined = {int(i): k for k, i in enumerate(all_ids)}
+    for e, (_, members) in elements.items():
+        missing = [n for n in members if n not in defined]
+        if missing:
+            raise DeckError(f"{name}: element {e} uses node {missing[0]}, not defined")
+    used = sorted({defined[n] for kind, members in elements.values() if kind in SHELL_TYPES
+                   for n in members})
+    if not used:
+        raise DeckError(f"{name}: no shell element ({', '.join(SHELL_TYPES)})")
+    ids = all_ids[used]
     index = {int(i): k for k, i in enumerate(ids)}
+    xyz = np.asarray(coordinates, float) * length
 
     def nodes_of(element, at):
         try:
@@ -290,11 +384,11 @@ def _assemble(name, node_ids, coordinates, elements, node_sets, element_sets, ma
             if e in section_of:
                 raise DeckError(f"{at}: element {e} already has the section of "
                                 f"{groups[section_of[e]]}")
-            if elements.get(e, ("MASS",))[0] != "MASS":
+            if elements.get(e, ("MASS",))[0] in SHELL_TYPES:
                 section_of[e] = g
     quads, quad_groups, triangles, triangle_groups = [], [], [], []
     for e, (kind, _) in elements.items():
-        if kind == "MASS":
+        if kind not in SHELL_TYPES:
             continue
         if e not in section_of:
             raise DeckError(f"{name}: {kind} element {e} has no *SHELL SECTION")
@@ -304,28 +398,68 @@ def _assemble(name, node_ids, coordinates, elements, node_sets, element_sets, ma
         else:
             triangles.append(nodes_of(e, name))
             triangle_groups.append(section_of[e])
+    coupled = {}
+    for c in couplings:
+        where = f"{name}, line {c['line']}"
+        if c["kind"] is None:
+            raise DeckError(f"{where}: *COUPLING without *DISTRIBUTING or *KINEMATIC")
+        ref = c["ref"]
+        if isinstance(ref, tuple):  # the DCOUP3D element of a *DISTRIBUTING COUPLING's ELSET
+            found = [elements[e][1][0] for e in element_sets.get(ref[1], ())
+                     if elements.get(e, ("",))[0] == "DCOUP3D"]
+            if len(found) != 1:
+                raise DeckError(f"{where}: *DISTRIBUTING COUPLING, ELSET={ref[1]}: needs one "
+                                f"DCOUP3D element (its node is the reference), got {len(found)}")
+            ref = found[0]
+        try:
+            ref = int(ref)
+        except ValueError:
+            raise DeckError(f"{where}: coupling {c['name']}: REF NODE={ref!r} is not a node "
+                            f"number") from None
+        if ref not in defined:
+            raise DeckError(f"{where}: coupling {c['name']}: reference node {ref} not defined")
+        members = _coupled_nodes(name, c, surfaces, node_sets)
+        outside = [n for n in members if n not in index]
+        if outside:
+            raise DeckError(f"{where}: coupling {c['name']}: node {outside[0]} is on no shell "
+                            f"element")
+        coupled[c["name"]] = Coupling(kind=c["kind"], reference=xyz[defined[ref]],
+                                      reference_id=ref,
+                                      nodes=np.asarray([index[n] for n in members], np.intp))
+    by_reference = {}  # a reference shared by several couplings: the first in the deck
+    for c in coupled.values():
+        by_reference.setdefault(c.reference_id, c)
     node_masses = np.zeros(len(ids))
     for line, elset, value in masses:
         if elset not in element_sets:
             raise DeckError(f"{name}, line {line}: *MASS, ELSET={elset}: no such element set")
         for e in element_sets[elset]:
-            if elements.get(e, ("",))[0] != "MASS":
+            kind, (n, *_) = elements.get(e, ("", [None]))
+            if kind != "MASS":
                 raise DeckError(f"{name}, line {line}: *MASS, ELSET={elset}: element {e} is not "
                                 f"a MASS element")
-            node_masses[nodes_of(e, f"{name}, line {line}")] += value * mass
+            if n in index:
+                node_masses[index[n]] += value * mass
+            elif n in by_reference:  # on a coupling's reference: spread over its nodes
+                nodes = by_reference[n].nodes
+                np.add.at(node_masses, nodes, value * mass / len(nodes))
+            else:
+                raise DeckError(f"{name}, line {line}: *MASS on node {n}, which is on no shell "
+                                f"element and is no coupling's reference: it would move freely")
     mesh = ShellMesh(
-        nodes=np.asarray(coordinates, float) * length,
+        nodes=xyz[used],
         quads=np.asarray(quads, np.intp).reshape(-1, 4),
         triangles=np.asarray(triangles, np.intp).reshape(-1, 3),
         quad_groups=np.asarray(quad_groups, np.intp),
         triangle_groups=np.asarray(triangle_groups, np.intp),
         group_names=tuple(groups),
     )
-    unknown = {k: [index.get(n) for n in v] for k, v in node_sets.items()}
-    for key, members in unknown.items():
-        if any(m is None for m in members):
-            raise DeckError(f"{name}: *NSET {key} names a node that is not defined")
+    for key, members in node_sets.items():
+        missing = [n for n in members if n not in defined]
+        if missing:
+            raise DeckError(f"{name}: *NSET {key}: node {missing[0]} is not defined")
     return Deck(mesh=mesh, sections=sections, node_masses=node_masses, node_ids=ids,
-                node_sets={k: np.asarray(v, np.intp) for k, v in unknown.items()},
+                node_sets={k: np.asarray([index[n] for n in v if n in index], np.intp)
+                           for k, v in node_sets.items()},
                 element_sets={k: np.asarray(v, int) for k, v in element_sets.items()},
-                ignored=tuple(ignored))
+                ignored=tuple(sorted(ignored)), couplings=coupled)

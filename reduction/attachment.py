@@ -27,11 +27,16 @@ __all__ = ["AttachmentPoint", "beam_attachment_matrix", "shell_attachment_matrix
 
 @dataclass(frozen=True)
 class AttachmentPoint:
-    """A named point of the carbody: position (m) and, for shells, the patch radius (m)."""
+    """A named point of the carbody: position (m) and, for shells, the patch radius (m).
+
+    ``nodes``: for shells, the patch's node indices given explicitly (a node set or coupling
+    of an FE deck) instead of the nodes within ``radius``.
+    """
 
     name: str
     position: tuple
     radius: float = 0.3
+    nodes: tuple = ()
 
 
 def beam_attachment_matrix(model, points):
@@ -54,7 +59,10 @@ def shell_attachment_matrix(nodes, points):
     rows, cols, vals = [], [], []
     for k, point in enumerate(points):
         p = np.asarray(point.position, float)
-        patch = np.flatnonzero(np.linalg.norm(nodes - p, axis=1) <= point.radius)
+        if len(point.nodes):
+            patch = np.unique(np.asarray(point.nodes, np.intp))
+        else:
+            patch = np.flatnonzero(np.linalg.norm(nodes - p, axis=1) <= point.radius)
         d = nodes[patch] - p  # (n, 3)
         # u_i = u_p + theta x d_i = [I, -skew(d_i)] [u_p; theta]
         A = np.zeros((len(patch), 3, 6))
@@ -64,10 +72,12 @@ def shell_attachment_matrix(nodes, points):
         A[:, 2, 3], A[:, 2, 4] = d[:, 1], -d[:, 0]
         A = A.reshape(-1, 6)
         if len(patch) < 3 or np.linalg.matrix_rank(A, tol=1e-9 * max(1.0, np.abs(A).max())) < 6:
+            what = (f"its {len(patch)} given node(s) are" if len(point.nodes) else
+                    f"the patch of radius {point.radius} m holds {len(patch)} node(s),")
             raise ValueError(
-                f"attachment point {point.name!r}: the patch of radius {point.radius} m holds "
-                f"{len(patch)} node(s), not enough (three not on one line) for a rigid fit; "
-                "increase its radius"
+                f"attachment point {point.name!r}: {what} not enough (three not on one line) "
+                f"for a rigid fit; " + ("give more nodes" if len(point.nodes) else
+                                        "increase its radius")
             )
         G = np.linalg.pinv(A)  # (6, 3 n)
         dofs = (6 * patch[:, None] + np.arange(3)).ravel()

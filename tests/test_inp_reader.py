@@ -173,3 +173,77 @@ def test_a_deck_body_has_the_modes_of_the_body_it_was_written_from(tmp_path, cap
                            "carbody.deck.units: .*inch")):
         with pytest.raises(ConfigError, match=message):
             load_config(deck_yaml(deck))
+
+
+COUPLINGS = """*NODE
+100, 1000, 500, 100
+*NSET, NSET=MID
+2, 5
+*SURFACE, NAME=MIDS, TYPE=NODE
+MID
+*COUPLING, CONSTRAINT NAME=SEAT1, REF NODE=100, SURFACE=MIDS
+*DISTRIBUTING
+1, 3
+*ELEMENT, TYPE=MASS, ELSET=EQUIPMENT
+9001, 100
+*MASS, ELSET=EQUIPMENT
+0.5
+*KINEMATIC COUPLING, REF NODE=100
+SEAT, 1, 6
+*ELEMENT, TYPE=DCOUP3D, ELSET=HANGER
+9002, 100
+*DISTRIBUTING COUPLING, ELSET=HANGER
+1, 1.0
+2, 1.0
+4, 1.0
+"""
+
+
+def test_couplings_give_their_nodes_and_reference_and_carry_its_mass(tmp_path):
+    path = tmp_path / "plate.inp"
+    path.write_text(DECK.replace("*BOUNDARY", COUPLINGS + "*BOUNDARY"))
+    deck = read_inp(path, units="mm")
+    # the reference node 100 is on no shell element: not a node of the model
+    assert len(deck.mesh.nodes) == 6 and 100 not in deck.node_ids
+    seat = deck.couplings["SEAT1"]
+    assert seat.kind == "distributing" and seat.nodes.tolist() == [1, 4]
+    assert_allclose(seat.reference, [1.0, 0.5, 0.1])
+    assert deck.couplings["REF_100"].nodes.tolist() == [3, 4, 5]  # the set SEAT
+    assert deck.couplings["HANGER"].nodes.tolist() == [0, 1, 3]
+    # 0.5 t on the reference of SEAT1 (the first coupling with that reference): 250 kg on
+    # each of its two nodes
+    assert_allclose(deck.node_masses, [0, 250.0, 0, 0, 250.0, 0])
+    ignored = [k for _, k in deck.ignored]
+    assert "KINEMATIC COUPLING (its rigid constraint)" in ignored
+
+
+def test_an_attachment_point_by_set_is_the_patch_of_those_nodes(tmp_path):
+    # a point on the deck's node set of the floor nodes within 0.45 m of (3, 0.8, 0) moves
+    # exactly as the point there with radius 0.45 m, which holds the same nodes
+    from reduction.attachment import AttachmentPoint, shell_attachment_matrix
+    from studies.cli import main
+    from studies.config import load_config
+    from studies.models.reduced_body import attachment_points
+
+    (tmp_path / "shell.yaml").write_text(yaml.safe_dump({"carbody": SOLID_BODY}))
+    assert main(["export-inp", str(tmp_path / "shell.yaml"), str(tmp_path / "body.inp")]) == 0
+    text = (tmp_path / "body.inp").read_text()
+    deck = read_inp(tmp_path / "body.inp")
+    at = np.array([3.0, 0.8, 0.0])
+    near = np.flatnonzero(np.linalg.norm(deck.mesh.nodes - at, axis=1) <= 0.45)
+    assert len(near) >= 4
+    nset = "*NSET, NSET=SEAT_LEFT\n" + ", ".join(str(i + 1) for i in near) + "\n"
+    (tmp_path / "body.inp").write_text(text.replace("*STEP", nset + "*STEP"))
+    (tmp_path / "deck.yaml").write_text(yaml.safe_dump({"carbody": {
+        "model": "deck", "deck": {"file": "body.inp"},
+        "reduction": {"points": [{"name": "seat", "set": "seat_left"}]}},
+        "vehicle": {"bogies": {"semi_spacing": 4.0}}}))
+    config = load_config(tmp_path / "deck.yaml")
+    point = next(p for p in attachment_points(config) if p.name == "seat")
+    assert sorted(point.nodes) == near.tolist()
+    assert_allclose(point.position, deck.mesh.nodes[near].mean(axis=0))
+    by_radius = AttachmentPoint("seat", tuple(point.position), 0.45)
+    nodes = deck.mesh.nodes
+    a = shell_attachment_matrix(nodes, [point]).toarray()
+    b = shell_attachment_matrix(nodes, [by_radius]).toarray()
+    assert_allclose(a, b, rtol=0, atol=1e-12)

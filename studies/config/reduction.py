@@ -40,11 +40,17 @@ class DampingConfig:
 
 @dataclass(frozen=True)
 class PointConfig:
-    """A user attachment point: name, position [x, y, z] (m) and shell patch radius (m)."""
+    """A user attachment point: name, position [x, y, z] (m) and shell patch radius (m).
+
+    For a deck body (``carbody.model: deck``) ``set`` may name a node set or a coupling of the
+    deck instead: the point moves with those nodes (no radius), at ``position`` if given, else
+    at the coupling's reference node or the set's centroid.
+    """
 
     name: str
-    position: tuple[float, ...]
+    position: tuple[float, ...] | None = None
     radius: float = 0.3
+    set: str = ""
 
 
 @dataclass(frozen=True)
@@ -93,8 +99,9 @@ REDUCTION_SPECS = {
     ),
     PointConfig: (
         Field("name", "str", rule(bool, "must not be empty")),
-        Field("position", "floats", _triple),
+        Field("position", "floats", _triple, optional=True),
         Field("radius", "float", positive),
+        Field("set", "str"),
     ),
     ReductionConfig: (
         Field("n_modes", "int", between(0, 1000)),

@@ -12,12 +12,16 @@ import hashlib
 import json
 import logging
 
+import numpy as np
+
 from reduction.attachment import AttachmentPoint, suspension_points
 from reduction.basis import modal_damping, select_modes
 from reduction.export import ReducedFileError, read_reduced
 from reduction.reduce import floor_line_points, reduce_body, residual_basis
 
 from ..config import ConfigError, config_to_dict
+from ..config.deck_file import configured_deck
+from ..config.mesh_file import mesh_extent
 from ..config.schema import config_path
 
 __all__ = ["attachment_points", "damping_function", "fe_reduced_body", "kept_modes",
@@ -47,7 +51,7 @@ def attachment_points(config, device_x=None):
         device_x = tuple(d.x for d in config.vehicle.devices)
     points = suspension_points(bogie_x, r.seat_y, r.seat_z, device_x, r.hanger_dx, r.hanger_y,
                                r.hanger_z, r.radius)
-    points += tuple(AttachmentPoint(p.name, tuple(p.position), p.radius) for p in r.points)
+    points += tuple(_user_point(config, p) for p in r.points)
     stations = (0.5 * length, *bogie_x, *device_x)
     points += floor_line_points(length, stations, r.floor_spacing, r.seat_z, r.radius)
     names = [p.name for p in points]
@@ -56,6 +60,36 @@ def attachment_points(config, device_x=None):
         raise ConfigError(f"carbody.reduction.points: names must be unique, {twice} repeat "
                           "a name (the seats, hangers and floor_ points are named for you)")
     return points
+
+
+def _user_point(config, p):
+    """The attachment point of an entry of ``carbody.reduction.points``."""
+    key = f"carbody.reduction.points[{p.name}]"
+    if not p.set:
+        if p.position is None:
+            raise ConfigError(f"{key}: needs a position [x, y, z] (or, on a deck body, a set)")
+        return AttachmentPoint(p.name, tuple(p.position), p.radius)
+    if config.carbody.model != "deck":
+        raise ConfigError(f"{key}.set: {p.set!r} names a set of an FE deck; the carbody is "
+                          f"carbody.model: {config.carbody.model}, give a position instead")
+    deck, path = configured_deck(config)
+    name = p.set.upper()
+    shift = np.array([mesh_extent(deck.mesh)[0], 0.0, 0.0])  # the body starts at x = 0
+    if name in deck.couplings:
+        coupling = deck.couplings[name]
+        nodes, at = coupling.nodes, coupling.reference
+    elif name in deck.node_sets:
+        nodes = deck.node_sets[name]
+        at = deck.mesh.nodes[nodes].mean(axis=0) if len(nodes) else None
+    else:
+        names = sorted(deck.couplings) + sorted(deck.node_sets)
+        raise ConfigError(f"{key}.set: {p.set!r} is no node set or coupling of {path.name}; "
+                          f"it has {', '.join(names) if names else 'none'}")
+    if len(nodes) == 0:
+        raise ConfigError(f"{key}.set: {p.set!r} holds no node of a shell element")
+    position = tuple(p.position) if p.position is not None else tuple(np.asarray(at) - shift)
+    return AttachmentPoint(p.name, tuple(float(v) for v in position), p.radius,
+                           tuple(int(n) for n in nodes))
 
 
 def damping_function(config):
