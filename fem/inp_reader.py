@@ -12,20 +12,18 @@ after a trailing comma):
   ``*COUPLING`` (``CONSTRAINT NAME``, ``REF NODE``, ``SURFACE``) with ``*DISTRIBUTING`` or
   ``*KINEMATIC`` and its node ``*SURFACE`` (``TYPE=NODE``), ``*DISTRIBUTING COUPLING``
   (``ELSET`` of one DCOUP3D element, whose node is the reference; the data lines' weights are
-  not used) and ``*KINEMATIC COUPLING`` (``REF NODE``). A coupling's reference node carries no
-  element, so it is not a node of the model; a mass on it is spread equally over the coupled
-  nodes (of the first coupling on that node). A kinematic coupling's rigid constraint is not added to the structure (the patch it
-  makes rigid stays elastic): listed with the ignored keywords.
+  not used) and ``*KINEMATIC COUPLING`` (``REF NODE``). A kinematic coupling's rigid
+  constraint is not added to the structure (the patch it makes rigid stays elastic): listed
+  with the ignored keywords.
 
-Nodes that no shell element uses are dropped (they would carry no stiffness), the others keep
-their order.
+Nodes, reference nodes and masses without a shell element: fem.deck.build_deck.
 
 What is refused, with its line: an element type carbody has no element for (S8R, S6, C3D8,
 B31, ...), a shell section with an ``OFFSET``, ``COMPOSITE`` or ``NODAL THICKNESS``, an
 anisotropic ``*ELASTIC``, a temperature-dependent property, ``*INCLUDE``, a node or element
 defined twice, a shell element without a section or a section without a material.
 
-What is ignored and listed (:attr:`Deck.ignored`, for the caller to warn with): the step
+What is ignored and listed (:attr:`fem.deck.Deck.ignored`, for the caller to warn with): the step
 (``*STEP`` to ``*END STEP``: carbody computes its own free-free modes), ``*HEADING``,
 ``*BOUNDARY`` outside a step (a free-free body has none) and every other keyword not above.
 
@@ -33,16 +31,15 @@ Why not meshio: it reads the nodes, elements and sets of an ``.inp`` but not its
 materials or masses, which are what the stiffness and the mass need.
 """
 
-import dataclasses
 import re
 from pathlib import Path
 
 import numpy as np
 
+from .deck import DeckError, build_deck
 from .properties import plate_section
-from .shell_mesh import ShellMesh
 
-__all__ = ["SHELL_TYPES", "UNITS", "Coupling", "Deck", "DeckError", "read_inp"]
+__all__ = ["SHELL_TYPES", "UNITS", "read_inp"]
 
 SHELL_TYPES = {"S3": 3, "S4": 4, "S4R": 4}
 # length, mass, stiffness (Pa) and density scale factors to SI of the deck's unit systems
@@ -52,57 +49,6 @@ _READ = {"NODE", "ELEMENT", "NSET", "ELSET", "SHELL SECTION", "MATERIAL", "ELAST
          "MASS", "SURFACE", "COUPLING", "DISTRIBUTING", "KINEMATIC", "DISTRIBUTING COUPLING",
          "KINEMATIC COUPLING"}
 _REFUSED = {"INCLUDE": "an included file is not read; paste it into the deck"}
-
-
-class DeckError(ValueError):
-    """A deck that cannot be read as it stands; the message names the line."""
-
-
-@dataclasses.dataclass(frozen=True)
-class Deck:
-    """A shell carbody read from a deck, in SI units.
-
-    Attributes
-    ----------
-    mesh : fem.shell_mesh.ShellMesh
-        One group per ``*SHELL SECTION`` (its ``ELSET`` name).
-    sections : dict of str to fem.properties.ShellSection
-    node_masses : (n_nodes,) float, kg
-        Lumped translational masses (``*MASS``).
-    node_ids : (n_nodes,) int
-        The deck's node numbers, in the order of ``mesh.nodes``.
-    node_sets, element_sets : dict of str to (k,) int
-        Node indices (into ``mesh.nodes``; nodes of the model only) and the deck's element
-        numbers of each set.
-    couplings : dict of str to Coupling
-        By constraint name (``*COUPLING``), element set (``*DISTRIBUTING COUPLING``) or
-        ``REF_<node>`` (``*KINEMATIC COUPLING``).
-    ignored : tuple of (int, str)
-        Line number and keyword of what was not read (module docstring).
-    """
-
-    mesh: ShellMesh
-    sections: dict
-    node_masses: np.ndarray
-    node_ids: np.ndarray
-    node_sets: dict
-    element_sets: dict
-    ignored: tuple
-    couplings: dict = dataclasses.field(default_factory=dict)
-
-
-@dataclasses.dataclass(frozen=True)
-class Coupling:
-    """A coupling of the deck.
-
-    ``kind`` (``distributing`` or ``kinematic``), the reference node's position (3,) m and
-    number, and the coupled nodes (indices into the mesh's nodes).
-    """
-
-    kind: str
-    reference: np.ndarray
-    reference_id: int
-    nodes: np.ndarray
 
 
 def _blocks(text, name):
@@ -185,7 +131,7 @@ def read_inp(path, units="m"):
 
     Returns
     -------
-    Deck
+    fem.deck.Deck
 
     Raises
     ------
@@ -338,35 +284,10 @@ def _coupled_nodes(name, c, surfaces, node_sets):
 
 
 def _assemble(name, parts, ignored, scales):
+    """The deck's tables for fem.deck.build_deck: sections resolved, masses and couplings."""
     (node_ids, coordinates, elements, node_sets, element_sets, materials, shell_sections,
      masses, surfaces, couplings) = parts
     length, mass, stress, density = scales
-    all_ids = np.asarray(node_ids, int)
-    if len(all_ids) == 0:
-        raise DeckError(f"{name}: no *NODE")
-    if len(np.unique(all_ids)) != len(all_ids):
-        twice = all_ids[np.flatnonzero(np.bincount(all_ids - all_ids.min()) > 1)[0]
-                        + all_ids.min()]
-        raise DeckError(f"{name}: node {twice} defined twice")
-    defined = {int(i): k for k, i in enumerate(all_ids)}
-    for e, (_, members) in elements.items():
-        missing = [n for n in members if n not in defined]
-        if missing:
-            raise DeckError(f"{name}: element {e} uses node {missing[0]}, not defined")
-    used = sorted({defined[n] for kind, members in elements.values() if kind in SHELL_TYPES
-                   for n in members})
-    if not used:
-        raise DeckError(f"{name}: no shell element ({', '.join(SHELL_TYPES)})")
-    ids = all_ids[used]
-    index = {int(i): k for k, i in enumerate(ids)}
-    xyz = np.asarray(coordinates, float) * length
-
-    def nodes_of(element, at):
-        try:
-            return [index[n] for n in elements[element][1]]
-        except KeyError as e:
-            raise DeckError(f"{at}: element {element} uses node {e.args[0]}, not defined") from None
-
     groups, sections, section_of = [], {}, {}
     for line, elset, material, thickness in shell_sections:
         at = f"{name}, line {line}"
@@ -378,27 +299,20 @@ def _assemble(name, parts, ignored, scales):
                             f"*ELASTIC and *DENSITY")
         (E, nu), (rho,) = m["ELASTIC"], m["DENSITY"]
         sections[elset] = plate_section(E * stress, nu, rho * density, thickness * length)
-        g = len(groups)
         groups.append(elset)
         for e in element_sets[elset]:
             if e in section_of:
-                raise DeckError(f"{at}: element {e} already has the section of "
-                                f"{groups[section_of[e]]}")
+                raise DeckError(f"{at}: element {e} already has the section of {section_of[e]}")
             if elements.get(e, ("MASS",))[0] in SHELL_TYPES:
-                section_of[e] = g
-    quads, quad_groups, triangles, triangle_groups = [], [], [], []
-    for e, (kind, _) in elements.items():
+                section_of[e] = elset
+    shells = []
+    for e, (kind, members) in elements.items():
         if kind not in SHELL_TYPES:
             continue
         if e not in section_of:
             raise DeckError(f"{name}: {kind} element {e} has no *SHELL SECTION")
-        if SHELL_TYPES[kind] == 4:
-            quads.append(nodes_of(e, name))
-            quad_groups.append(section_of[e])
-        else:
-            triangles.append(nodes_of(e, name))
-            triangle_groups.append(section_of[e])
-    coupled = {}
+        shells.append((e, members, section_of[e]))
+    resolved = []
     for c in couplings:
         where = f"{name}, line {c['line']}"
         if c["kind"] is None:
@@ -416,50 +330,18 @@ def _assemble(name, parts, ignored, scales):
         except ValueError:
             raise DeckError(f"{where}: coupling {c['name']}: REF NODE={ref!r} is not a node "
                             f"number") from None
-        if ref not in defined:
-            raise DeckError(f"{where}: coupling {c['name']}: reference node {ref} not defined")
-        members = _coupled_nodes(name, c, surfaces, node_sets)
-        outside = [n for n in members if n not in index]
-        if outside:
-            raise DeckError(f"{where}: coupling {c['name']}: node {outside[0]} is on no shell "
-                            f"element")
-        coupled[c["name"]] = Coupling(kind=c["kind"], reference=xyz[defined[ref]],
-                                      reference_id=ref,
-                                      nodes=np.asarray([index[n] for n in members], np.intp))
-    by_reference = {}  # a reference shared by several couplings: the first in the deck
-    for c in coupled.values():
-        by_reference.setdefault(c.reference_id, c)
-    node_masses = np.zeros(len(ids))
+        resolved.append((c["name"], c["kind"], ref, _coupled_nodes(name, c, surfaces, node_sets),
+                         where))
+    point_masses = []
     for line, elset, value in masses:
+        where = f"{name}, line {line}"
         if elset not in element_sets:
-            raise DeckError(f"{name}, line {line}: *MASS, ELSET={elset}: no such element set")
+            raise DeckError(f"{where}: *MASS, ELSET={elset}: no such element set")
         for e in element_sets[elset]:
             kind, (n, *_) = elements.get(e, ("", [None]))
             if kind != "MASS":
-                raise DeckError(f"{name}, line {line}: *MASS, ELSET={elset}: element {e} is not "
-                                f"a MASS element")
-            if n in index:
-                node_masses[index[n]] += value * mass
-            elif n in by_reference:  # on a coupling's reference: spread over its nodes
-                nodes = by_reference[n].nodes
-                np.add.at(node_masses, nodes, value * mass / len(nodes))
-            else:
-                raise DeckError(f"{name}, line {line}: *MASS on node {n}, which is on no shell "
-                                f"element and is no coupling's reference: it would move freely")
-    mesh = ShellMesh(
-        nodes=xyz[used],
-        quads=np.asarray(quads, np.intp).reshape(-1, 4),
-        triangles=np.asarray(triangles, np.intp).reshape(-1, 3),
-        quad_groups=np.asarray(quad_groups, np.intp),
-        triangle_groups=np.asarray(triangle_groups, np.intp),
-        group_names=tuple(groups),
-    )
-    for key, members in node_sets.items():
-        missing = [n for n in members if n not in defined]
-        if missing:
-            raise DeckError(f"{name}: *NSET {key}: node {missing[0]} is not defined")
-    return Deck(mesh=mesh, sections=sections, node_masses=node_masses, node_ids=ids,
-                node_sets={k: np.asarray([index[n] for n in v if n in index], np.intp)
-                           for k, v in node_sets.items()},
-                element_sets={k: np.asarray(v, int) for k, v in element_sets.items()},
-                ignored=tuple(sorted(ignored)), couplings=coupled)
+                raise DeckError(f"{where}: *MASS, ELSET={elset}: element {e} is not a MASS "
+                                f"element")
+            point_masses.append((n, value * mass, where))
+    return build_deck(name, node_ids, np.asarray(coordinates, float) * length, shells, sections,
+                      point_masses, node_sets, element_sets, resolved, ignored)

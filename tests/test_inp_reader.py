@@ -15,8 +15,9 @@ import scipy.sparse.linalg as sla
 import yaml
 from numpy.testing import assert_allclose
 
+from fem.deck import DeckError
 from fem.eigen import free_free_modes
-from fem.inp_reader import DeckError, read_inp
+from fem.inp_reader import read_inp
 from fem.properties import plate_section
 from fem.shell import shell_model
 from fem.shell_carbody import extruded_carbody

@@ -22,7 +22,8 @@ log = logging.getLogger(__name__)
 @functools.lru_cache(maxsize=4)
 def _read_deck(path, kind, units, _stamp):
     """The deck of a file (cached on path, format, units, mtime and size)."""
-    from fem.inp_reader import DeckError, read_inp
+    from fem.deck import DeckError
+    from fem.inp_reader import read_inp
 
     try:
         deck = read_inp(path, units=units)
