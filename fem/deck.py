@@ -17,7 +17,11 @@ import numpy as np
 
 from .shell_mesh import ShellMesh
 
-__all__ = ["Coupling", "Deck", "DeckError", "build_deck"]
+__all__ = ["UNITS", "Coupling", "Deck", "DeckError", "build_deck"]
+
+# length, mass, stiffness (Pa) and density scale factors to SI of a deck's unit system
+UNITS = {"m": (1.0, 1.0, 1.0, 1.0),  # m, kg, s, N, Pa
+         "mm": (1e-3, 1e3, 1e6, 1e12)}  # mm, t, s, N, MPa (t/mm^3)
 
 
 class DeckError(ValueError):

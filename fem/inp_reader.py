@@ -36,15 +36,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .deck import DeckError, build_deck
+from .deck import UNITS, DeckError, build_deck
 from .properties import plate_section
 
-__all__ = ["SHELL_TYPES", "UNITS", "read_inp"]
+__all__ = ["SHELL_TYPES", "read_inp"]
 
 SHELL_TYPES = {"S3": 3, "S4": 4, "S4R": 4}
-# length, mass, stiffness (Pa) and density scale factors to SI of the deck's unit systems
-UNITS = {"m": (1.0, 1.0, 1.0, 1.0),  # m, kg, s, N, Pa
-         "mm": (1e-3, 1e3, 1e6, 1e12)}  # mm, t, s, N, MPa (t/mm^3)
 _READ = {"NODE", "ELEMENT", "NSET", "ELSET", "SHELL SECTION", "MATERIAL", "ELASTIC", "DENSITY",
          "MASS", "SURFACE", "COUPLING", "DISTRIBUTING", "KINEMATIC", "DISTRIBUTING COUPLING",
          "KINEMATIC COUPLING"}

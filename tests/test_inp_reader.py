@@ -168,8 +168,8 @@ def test_a_deck_body_has_the_modes_of_the_body_it_was_written_from(tmp_path, cap
     assert deck.modes.labels == shell.modes.labels
     assert "not read" in caplog.text and "*STEP" in caplog.text
     for deck, message in (({"file": "none.inp"}, "carbody.deck.file: .*none.inp: cannot read"),
-                          ({"file": "body.inp", "format": "bdf"},
-                           "carbody.deck.format: must be one of inp"),
+                          ({"file": "body.inp", "format": "stl"},
+                           "carbody.deck.format: must be one of inp, bdf"),
                           ({"file": "body.inp", "units": "inch"},
                            "carbody.deck.units: .*inch")):
         with pytest.raises(ConfigError, match=message):

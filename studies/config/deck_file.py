@@ -17,23 +17,26 @@ from .schema import config_path
 __all__ = ["configured_deck", "deck_body_length"]
 
 log = logging.getLogger(__name__)
+_SUFFIXES = {".inp": "inp", ".bdf": "bdf", ".dat": "bdf", ".nas": "bdf"}
 
 
 @functools.lru_cache(maxsize=4)
 def _read_deck(path, kind, units, _stamp):
     """The deck of a file (cached on path, format, units, mtime and size)."""
+    from fem.bdf_reader import read_bdf
     from fem.deck import DeckError
     from fem.inp_reader import read_inp
 
     try:
-        deck = read_inp(path, units=units)
+        deck = (read_inp if kind == "inp" else read_bdf)(path, units=units)
     except DeckError as e:
         raise ConfigError(f"carbody.deck.file: {e}") from e
     if deck.ignored:
         kinds = {}
+        star = "*" if kind == "inp" else ""
         for line, keyword in deck.ignored:
             kinds.setdefault(keyword, []).append(line)
-        listed = "; ".join(f"*{k} (line{'s' if len(v) > 1 else ''} "
+        listed = "; ".join(f"{star}{k} (line{'s' if len(v) > 1 else ''} "
                            f"{', '.join(map(str, v[:5]))}{', ...' if len(v) > 5 else ''})"
                            for k, v in kinds.items())
         log.warning("%s: not read (carbody models no such thing in a free-free body): %s",
@@ -58,10 +61,10 @@ def configured_deck(config):
     if not dc.file:
         raise ConfigError("carbody.deck.file: required for carbody.model: deck, got ''")
     path = Path(config_path(config, dc.file))
-    kind = dc.format or path.suffix.lower().lstrip(".")
-    if kind != "inp":
-        raise ConfigError(f"carbody.deck.format: carbody reads inp decks (Abaqus, CalculiX); "
-                          f"got {kind!r} from {'the key' if dc.format else path.name}")
+    kind = dc.format or _SUFFIXES.get(path.suffix.lower())
+    if kind is None:
+        raise ConfigError(f"carbody.deck.format: not given, and the suffix of {path.name} is "
+                          f"none of {', '.join(_SUFFIXES)}; give format: inp or bdf")
     try:
         stat = path.stat()
         stamp = (stat.st_mtime_ns, stat.st_size)

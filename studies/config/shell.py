@@ -134,7 +134,7 @@ class MeshGroupConfig:
     nonstructural_mass: float = 0.0
 
 
-DECK_FORMATS = ("inp",)
+DECK_FORMATS = ("inp", "bdf")
 DECK_UNITS = ("m", "mm")
 
 
@@ -143,10 +143,11 @@ class DeckConfig:
     """An FE deck of the carbody (``carbody.model: deck``): nodes, shells, sections, masses.
 
     ``file`` is relative to the config file's folder; ``format`` is the deck's (``inp``:
-    Abaqus / CalculiX; empty: from the file's suffix); ``units`` its unit system, ``m`` (m, kg,
-    s, N, Pa) or ``mm`` (mm, t, s, N, MPa). What the deck holds and carbody reads:
-    fem.inp_reader. Like an imported mesh, the body's axis is x and ``carbody.length`` is the
-    deck's extent along x.
+    Abaqus / CalculiX; ``bdf``: Nastran bulk data; empty: from the file's suffix, ``.inp`` or
+    ``.bdf``, ``.dat``, ``.nas``); ``units`` its unit system, ``m`` (m, kg, s, N, Pa) or ``mm``
+    (mm, t, s, N, MPa). What the deck holds and carbody reads: fem.inp_reader, fem.bdf_reader.
+    Like an imported mesh, the body's axis is x and ``carbody.length`` is the deck's extent
+    along x.
     """
 
     file: str = ""
