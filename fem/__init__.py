@@ -18,9 +18,10 @@ local frames (``frames``) and interpolation (``beam_interpolation``), section pr
 (``shell_carbody``, its end walls ``shell_end_wall``), shell meshes (``shell_mesh``), imported
 meshes (``mesh_import``), users' FE decks (``deck``, read by ``inp_reader`` for
 Abaqus/CalculiX and ``bdf_reader`` for Nastran) and plate test meshes (``plate_meshes``);
-shared pieces (``mesh``, ``dofs``, ``assembly``, ``rigid_body``); free-free modes (``eigen``, with ARPACK or the block
-shift-invert Lanczos of ``block_lanczos``; the MKL PARDISO factorisation ``pardiso``; the memory
-a solve needs, checked before assembly, ``memory``), their labels
+shared pieces (``mesh``, ``dofs``, ``assembly``, ``rigid_body``); free-free modes (``eigen``,
+with ARPACK or the block shift-invert Lanczos of ``block_lanczos``; the MKL PARDISO
+factorisation ``pardiso``; the memory a solve needs, checked before assembly, ``memory``),
+their labels
 (``labels``, ``shell_labels``), their comparison by the modal assurance criterion (``mac``) and
 the closed forms they are validated against (``closed_forms``, ``timoshenko_closed_forms``).
 """
