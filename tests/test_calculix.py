@@ -40,6 +40,7 @@ from references import (
 )
 
 from fem.eigen import free_free_modes
+from fem.inp_reader import read_inp
 from fem.plate_meshes import rectangle_quads
 from fem.properties import plate_section
 from fem.shell import shell_model
@@ -225,3 +226,11 @@ def test_aluminium_box_tube_with_end_walls_agrees_with_ccx(tmp_path):
     # 3.3 (h = 0.1, one swapped pair), 1.4 (1/12), 0.71 (1/14), 0.41 (1/16), 0.18 % (1/20),
     # both codes converging from above. 1 % = 2.4 x the measured value.
     assert_allclose(ours, ccx[6:16], rtol=0.01)
+    # the deck both codes solved, read back by carbody (fem.inp_reader): the same model (the
+    # deck's 10 digits: 1e-8), so the same agreement with ccx on that deck
+    deck = read_inp(tmp_path / "body.inp")
+    model = shell_model(deck.mesh, deck.sections, deck.node_masses)
+    read = free_free_modes(model.K, model.M, model.rigid_body_modes(), n_modes=10).frequency_hz
+    assert_allclose(read, ours, rtol=1e-8)
+    assert_allclose(read, ccx[6:16], rtol=0.01)
+
