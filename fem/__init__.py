@@ -20,8 +20,9 @@ meshes (``mesh_import``), users' FE decks (``deck``, read by ``inp_reader`` for
 Abaqus/CalculiX and ``bdf_reader`` for Nastran) and plate test meshes (``plate_meshes``);
 shared pieces (``mesh``, ``dofs``, ``assembly``, ``rigid_body``); free-free modes (``eigen``,
 with ARPACK or the block shift-invert Lanczos of ``block_lanczos``; the MKL PARDISO
-factorisation ``pardiso``; the memory a solve needs, checked before assembly, ``memory``),
-their labels
+factorisation ``pardiso``; the memory a solve needs, checked before assembly, ``memory``; or
+another code's, read from CalculiX (``frd_reader``) and completed on the model
+(``external_modes``)), their labels
 (``labels``, ``shell_labels``), their comparison by the modal assurance criterion (``mac``) and
 the closed forms they are validated against (``closed_forms``, ``timoshenko_closed_forms``).
 """

@@ -90,7 +90,8 @@ def _export_inp(args):
     config = _shell_config(args.config, "export-inp")
     model = build_model(config)
     try:
-        write_inp(args.out, model.mesh, model.sections, config.analysis.n_modes)
+        write_inp(args.out, model.mesh, model.sections, config.analysis.n_modes,
+                  shapes=args.shapes)
     except ValueError as e:
         raise UserError(str(e)) from e
     except OSError as e:
@@ -233,6 +234,8 @@ def _body_commands(commands):
     export = commands.add_parser("export-inp", help="write a CalculiX/Abaqus input deck")
     export.add_argument("config", help="YAML file with carbody.model: shell")
     export.add_argument("out", help="the deck, e.g. body.inp")
+    export.add_argument("--shapes", action="store_true",
+                        help="ccx also writes the mode shapes to OUT.frd (carbody.modes_file)")
     export.set_defaults(run=_export_inp)
 
     compare = commands.add_parser("compare-beam",

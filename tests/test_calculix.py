@@ -127,12 +127,12 @@ def run_ccx(folder):
     return read_ccx_frequencies((folder / "body.dat").read_text())
 
 
-def both_codes(mesh, sections, n_modes, folder):
+def both_codes(mesh, sections, n_modes, folder, shapes=False):
     """Elastic frequencies (Hz) here, and all of ccx's (rigid-body modes first) from the deck."""
     model = shell_model(mesh, sections)
     ours = free_free_modes(model.K, model.M, model.rigid_body_modes(), n_modes=n_modes)
     folder.mkdir(parents=True, exist_ok=True)
-    write_inp(folder / "body.inp", mesh, sections, n_modes)
+    write_inp(folder / "body.inp", mesh, sections, n_modes, shapes=shapes)
     return ours.frequency_hz, run_ccx(folder)
 
 
@@ -219,7 +219,7 @@ def test_the_thick_plate_reference_is_reproduced_by_ccx_s8r(tmp_path):
 def test_aluminium_box_tube_with_end_walls_agrees_with_ccx(tmp_path):
     mesh = extruded_carbody(6.0, 1.0, 1.0, element_size=TUBE_ELEMENT, end_walls=True)
     sections = {name: TUBE_ALUMINIUM for name in mesh.group_names}
-    ours, ccx = both_codes(mesh, sections, 10, tmp_path)
+    ours, ccx = both_codes(mesh, sections, 10, tmp_path, shapes=True)
     assert np.all(ccx[:6] < 1e-2) and ccx[6] > 20.0, ccx[:7]
     # Measured ours / ccx - 1 at h = 1/16 m (h / t = 6.25): +0.26, +0.11, -0.09, -0.27, +0.09,
     # +0.09, -0.41, +0.12, +0.12, +0.15 %. The largest difference falls with the mesh:
@@ -233,4 +233,28 @@ def test_aluminium_box_tube_with_end_walls_agrees_with_ccx(tmp_path):
     read = free_free_modes(model.K, model.M, model.rigid_body_modes(), n_modes=10).frequency_hz
     assert_allclose(read, ours, rtol=1e-8)
     assert_allclose(read, ccx[6:16], rtol=0.01)
+    # and ccx's own modes of that deck on carbody's model (carbody.modes_file): its
+    # frequencies; its shapes, completed with the rotations and mass-normalised here, are
+    # carbody's own shapes (MAC, pairs of equal frequency compared as planes); ccx's mass
+    # normalisation on carbody's M is 1 within the two codes' mass difference (1.1 % measured)
+    import yaml
+
+    from fem.mac import modal_assurance_criterion
+    from studies.config import load_config
+    from studies.models.modes import modal_analysis
+
+    (tmp_path / "deck.yaml").write_text(yaml.safe_dump({"carbody": {
+        "model": "deck", "deck": {"file": "body.inp"}, "modes_file": "body.frd"},
+        "analysis": {"n_modes": 10}}))
+    external = modal_analysis(load_config(tmp_path / "deck.yaml")).modes
+    assert_allclose(external.frequency_hz, ccx[6:16], rtol=1e-6)  # printed to 8 digits
+    M = model.M
+    assert_allclose(external.shapes.T @ (M @ external.shapes), np.eye(10), rtol=0, atol=1e-3)
+    own = free_free_modes(model.K, model.M, model.rigid_body_modes(), n_modes=14)
+    mac = modal_assurance_criterion(external.shapes, own.shapes)
+    # a mode's shape lies in the span of carbody's modes within 1 % of its frequency (14 of
+    # them: the order differs near the tenth); measured 0.9996-1.0000
+    span = np.array([mac[i][np.abs(own.frequency_hz - f) < 0.01 * f].sum()
+                     for i, f in enumerate(external.frequency_hz)])
+    assert np.all(span > 0.95), span
 

@@ -162,7 +162,7 @@ def test_config_to_dict_lists_every_key():
     assert set(plain) == {"carbody", "analysis", "vehicle", "track", "response", "sweep",
                           "tuning"}
     assert set(plain["carbody"]) == {"length", "model", "beam", "shell", "mesh", "deck",
-                                     "point_masses", "reduction"}
+                                     "modes_file", "point_masses", "reduction"}
     assert set(PROPERTY_KEYS) <= set(plain["carbody"]["beam"])
     assert set(plain["carbody"]["beam"]["sections"][2]) == {"x", *PROPERTY_KEYS}
     assert plain["carbody"]["point_masses"][1]["inertia"] == [0.0, 0.0, 0.0]

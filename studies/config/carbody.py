@@ -84,6 +84,7 @@ class CarbodyConfig:
     shell: ShellConfig = ShellConfig()
     mesh: MeshConfig = MeshConfig()
     deck: DeckConfig = DeckConfig()
+    modes_file: str = ""                         # CalculiX .frd: modes computed elsewhere
     point_masses: tuple[PointMass, ...] = ()
     reduction: ReductionConfig = ReductionConfig()
 
@@ -126,6 +127,7 @@ CARBODY_SPECS: dict[type, tuple[Field, ...]] = {
         Field("shell", ShellConfig),
         Field("mesh", MeshConfig),
         Field("deck", DeckConfig),
+        Field("modes_file", "str"),
         Field("point_masses", ("list", PointMass)),
         Field("reduction", ReductionConfig),
     ),

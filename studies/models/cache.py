@@ -6,8 +6,9 @@ change it (a vehicle parameter, a seat position, the track) finds the old entry:
 - ``CACHE/modes/KEY.npz``: the free-free modes (omega, shapes, rigid-body shapes, labels,
   energy shares, solver) of :func:`studies.models.modes.modal_analysis`. KEY hashes what
   :func:`studies.models.carbody.build_model` reads (``carbody.length``, ``model``, ``point_masses``
-  and the section of that model kind; the file's bytes for ``model: mesh`` or ``deck``), the
-  number of modes solved, the cache schema, the package version and the source of the FE code.
+  and the section of that model kind; the file's bytes for ``model: mesh`` or ``deck`` and of
+  ``carbody.modes_file``), the number of modes solved, the cache schema, the package version
+  and the source of the FE code.
 - ``CACHE/reduced/KEY.npz`` and ``.yaml``: the reduced body (reduction.export's exchange file),
   KEY hashing the modal KEY, ``carbody.reduction`` (without ``file``), the attachment points
   and the resolved damping.
@@ -74,12 +75,16 @@ def modes_key(config, n_modes):
     body = config_to_dict(config)["carbody"]
     kind = body["model"]
     inputs = {k: body[k] for k in ("length", "model", "point_masses", kind)}
-    if kind in ("mesh", "deck") and body[kind]["file"]:
-        try:
-            inputs[f"{kind}_sha256"] = hashlib.sha256(
-                config_path(config, body[kind]["file"]).read_bytes()).hexdigest()
-        except OSError:
-            pass  # build_model reports the missing file, naming the key
+    files = {"mesh_sha256": body[kind]["file"] if kind in ("mesh", "deck") else "",
+             "modes_file_sha256": body["modes_file"]}
+    if kind == "deck":
+        files["deck_sha256"] = files.pop("mesh_sha256")
+    for name, file in files.items():
+        if file:
+            try:
+                inputs[name] = hashlib.sha256(config_path(config, file).read_bytes()).hexdigest()
+            except OSError:
+                pass  # build_model or modal_analysis reports the missing file, naming the key
     return _sha256({"schema": SCHEMA, "version": __version__, "code": _code_digest(),
                     "carbody": inputs, "n_modes": int(n_modes)})
 

@@ -1,6 +1,7 @@
 """The modal-analysis study: free-free modes of the configured carbody, as a table and JSON."""
 
 import dataclasses
+import logging
 import time
 from dataclasses import dataclass
 
@@ -10,11 +11,16 @@ from fem.eigen import Modes, free_free_modes, modal_mass_at_unit_displacement
 from fem.labels import DOF_GROUPS, energy_shares, labels_from_shares
 
 from ..config import source_label
+from ..errors import ConfigError
 from .carbody import build_model
 
-__all__ = ["ModalAnalysis", "modal_analysis", "modes_summary", "format_modes_table"]
+__all__ = ["ModalAnalysis", "external_modes", "modal_analysis", "modes_summary",
+           "format_modes_table"]
 
 SCHEMA = "carbody.modes/1"
+
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -78,7 +84,10 @@ def modal_analysis(config):
     model = build_model(config)
     assembled = time.perf_counter()
     R = model.rigid_body_modes()
-    modes = free_free_modes(model.K, model.M, R, n_modes=config.analysis.n_modes)
+    if config.carbody.modes_file:
+        modes = external_modes(config, model, R)
+    else:
+        modes = free_free_modes(model.K, model.M, R, n_modes=config.analysis.n_modes)
     shares = _energy_shares(model, modes)
     labels = labels_from_shares(np.column_stack(list(shares.values())), shares)
     modes = dataclasses.replace(modes, labels=labels)
@@ -171,3 +180,83 @@ def format_modes_table(summary):
     lines.append("modal mass: generalised mass of the shape scaled to a largest translation of 1 m")
     lines.append("(1 rad of rotation for a mode without translation, then in kg m^2)")
     return "\n".join(lines)
+
+
+def external_modes(config, model, rigid_body_modes):
+    """The modes of ``carbody.modes_file`` (CalculiX ``.frd``) on this model, nodes checked.
+
+    CalculiX solves a shell deck on solids it expands the shells into, and writes the results
+    at the expanded nodes, half a thickness either side of each shell node (several pairs where
+    panels meet at a fold). Each of the file's nodes is matched to the model node nearest to
+    it, which must be within half the largest shell thickness (and the file's six printed
+    digits); every model node must get at least one, and its translation is their mean: the
+    mid-surface's. The file's first six modes must be the rigid-body modes of a free-free step
+    (below 1 % of the seventh); the next ``analysis.n_modes`` are completed and normalised on
+    this model (fem.external_modes.modes_from_translations).
+
+    Returns
+    -------
+    fem.eigen.Modes
+    """
+    from scipy.spatial import cKDTree
+
+    from fem.deck import UNITS, DeckError
+    from fem.external_modes import modes_from_translations
+    from fem.frd_reader import read_frd_modes
+
+    from ..config.schema import config_path
+
+    body = config.carbody
+    key = "carbody.modes_file"
+    if body.model == "beam":
+        raise ConfigError(f"{key}: modes from a .frd file need a shell, mesh or deck body, "
+                          f"got carbody.model: beam")
+    path = config_path(config, body.modes_file)
+    try:
+        frd = read_frd_modes(path)
+    except DeckError as e:
+        raise ConfigError(f"{key}: {e}") from e
+    nodes = np.asarray(model.mesh.nodes, float)
+    scale, shift = 1.0, np.zeros(3)
+    if body.model == "deck":
+        from ..config.deck_file import configured_deck
+        from ..config.mesh_file import mesh_extent
+
+        deck, _ = configured_deck(config)
+        scale = UNITS[body.deck.units][0]
+        shift[0] = mesh_extent(deck.mesh)[0]
+    thickness = max(float(np.max(s.membrane_thickness)) for s in model.sections.values())
+    size = float(np.ptp(nodes, axis=0).max())
+    reach = 0.5 * thickness * 1.01 + 1e-4 * size
+    distance, nearest = cKDTree(nodes).query(frd.coordinates * scale - shift)
+    far = int(np.argmax(distance))
+    if distance[far] > reach:
+        raise ConfigError(f"{key}: node {int(frd.node_ids[far])} of {path.name} is "
+                          f"{distance[far]:.3g} m from the model's nearest node (more than half "
+                          f"a shell thickness): not this model's modes")
+    counts = np.bincount(nearest, minlength=len(nodes))
+    if np.any(counts == 0):
+        bare = int(np.flatnonzero(counts == 0)[0])
+        raise ConfigError(f"{key}: {path.name} has no result near the model's node at "
+                          f"{np.round(nodes[bare], 4).tolist()} m ({np.count_nonzero(counts == 0)} "
+                          f"of {len(nodes)} nodes without one): not this model's modes")
+    f = frd.frequency_hz
+    if len(f) < 7 or np.max(f[:6]) > 0.01 * f[6]:
+        raise ConfigError(f"{key}: {path.name} does not start with the six rigid-body modes of a "
+                          f"free-free *FREQUENCY step (its modes: {np.round(f[:7], 4).tolist()} "
+                          f"Hz)")
+    n = config.analysis.n_modes
+    if len(f) - 6 < n:
+        raise ConfigError(f"analysis.n_modes: {n}, but {path.name} holds {len(f) - 6} elastic "
+                          f"modes; ask ccx for more (*FREQUENCY) or fewer here")
+    translations = np.zeros((n, len(nodes), 3))
+    for k in range(n):
+        np.add.at(translations[k], nearest, frd.displacements[6 + k])
+    translations /= counts[None, :, None]
+    external = modes_from_translations(model.K, model.M, rigid_body_modes, f[6:6 + n],
+                                       translations)
+    log.info("%s: %d modes on %d result nodes (within %.3g m of the model's); their modal mass "
+             "on this model %.4g-%.4g, M-orthogonality %.1e", path.name, n, len(nearest),
+             float(distance.max()), external.modal_mass.min(), external.modal_mass.max(),
+             external.orthogonality)
+    return external.modes

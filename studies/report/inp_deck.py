@@ -27,7 +27,7 @@ def _lines(values, per_line=16):
     return [", ".join(values[i : i + per_line]) for i in range(0, len(values), per_line)]
 
 
-def inp_deck(mesh, sections, n_modes=20, title="carbody shell model"):
+def inp_deck(mesh, sections, n_modes=20, title="carbody shell model", shapes=False):
     """The text of a CalculiX/Abaqus deck for a shell mesh.
 
     Parameters
@@ -36,6 +36,9 @@ def inp_deck(mesh, sections, n_modes=20, title="carbody shell model"):
     sections : dict of str -> ShellSection (scalars), one per group in ``mesh.group_names``
     n_modes : int
         Elastic modes wanted; the deck asks for ``n_modes + 6`` (the rigid-body modes first).
+    shapes : bool
+        Also ask for the mode shapes (``*NODE FILE``, ``U``) in ``OUT.frd``, which
+        ``carbody.modes_file`` reads.
 
     Returns
     -------
@@ -72,13 +75,14 @@ def inp_deck(mesh, sections, n_modes=20, title="carbody shell model"):
             if np.any(np.asarray(groups) == g):
                 out += [f"*SHELL SECTION, ELSET={name.upper()}_{kind}, "
                         f"MATERIAL=MAT_{name.upper()}", f"{float(s.membrane_thickness):.10g}"]
-    out += ["*STEP", "*FREQUENCY", f"{n_modes + 6}", "*END STEP", ""]
+    out += ["*STEP", "*FREQUENCY", f"{n_modes + 6}", *(["*NODE FILE", "U"] if shapes else []),
+            "*END STEP", ""]
     return "\n".join(out)
 
 
-def write_inp(path, mesh, sections, n_modes=20):
+def write_inp(path, mesh, sections, n_modes=20, shapes=False):
     """Write :func:`inp_deck` to ``path`` atomically."""
-    write_text_atomic(path, inp_deck(mesh, sections, n_modes))
+    write_text_atomic(path, inp_deck(mesh, sections, n_modes, shapes=shapes))
 
 
 _EIGEN_ROW = re.compile(r"^\s*(\d+)\s+([-+0-9.Ee]+)\s+([-+0-9.Ee]+)\s+([-+0-9.Ee]+)\s+")
