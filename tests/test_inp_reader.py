@@ -248,3 +248,29 @@ def test_an_attachment_point_by_set_is_the_patch_of_those_nodes(tmp_path):
     a = shell_attachment_matrix(nodes, [point]).toarray()
     b = shell_attachment_matrix(nodes, [by_radius]).toarray()
     assert_allclose(a, b, rtol=0, atol=1e-12)
+
+
+def test_the_vehicle_rides_on_a_deck_body_as_on_the_body_it_was_written_from(tmp_path):
+    # the built-in shell vehicle with solid panels (a deck holds one layer), as a shell body
+    # and as its exported deck: the same ride, to the deck's 10 digits
+    from studies.analyses.ride_summary import comfort_summary
+    from studies.cli import main
+    from studies.config import DEFAULTS_DIR, load_config
+
+    data = yaml.safe_load((DEFAULTS_DIR / "wang2022_shell.yaml").read_text())
+    shell = data["carbody"]["shell"]
+    for key in ("double_skin", "frames", "total_mass"):
+        shell.pop(key, None)
+    shell["element_size"] = 0.3
+    data["carbody"]["reduction"].update(n_modes=20, radius=0.45)  # patches on the 0.3 m mesh
+    data["track"] = {**data.get("track", {}), "speeds_kmh": [200.0, 350.0]}
+    (tmp_path / "shell.yaml").write_text(yaml.safe_dump(data))
+    assert main(["export-inp", str(tmp_path / "shell.yaml"), str(tmp_path / "body.inp")]) == 0
+    data["carbody"] = {"model": "deck", "deck": {"file": "body.inp"},
+                       "reduction": data["carbody"]["reduction"]}
+    (tmp_path / "deck.yaml").write_text(yaml.safe_dump(data))
+    a = comfort_summary(load_config(tmp_path / "shell.yaml"))
+    b = comfort_summary(load_config(tmp_path / "deck.yaml"))
+    assert b.carbody_modes == "fe"
+    assert_allclose(b.rms_mps2, a.rms_mps2, rtol=1e-6)
+    assert_allclose(b.sperling, a.sperling, rtol=1e-6)
