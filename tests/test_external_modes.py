@@ -103,3 +103,31 @@ def test_export_inp_asks_ccx_for_the_shapes(tmp_path):
     assert main(["export-inp", str(tmp_path / "shell.yaml"), str(tmp_path / "b.inp"),
                  "--shapes"]) == 0
     assert "*NODE FILE\nU\n*END STEP" in (tmp_path / "b.inp").read_text()
+
+
+def test_the_vehicle_rides_on_a_files_modes_as_on_its_own(tmp_path):
+    # the built-in vehicle on a solid-panel shell body (element 0.3 m), with its own modes and
+    # with the same modes through an .frd (6 printed digits): the same ride to 1e-4
+    from studies.analyses.ride_summary import comfort_summary
+    from studies.config import DEFAULTS_DIR
+
+    data = yaml.safe_load((DEFAULTS_DIR / "wang2022_shell.yaml").read_text())
+    for key in ("double_skin", "frames", "total_mass"):
+        data["carbody"]["shell"].pop(key, None)
+    data["carbody"]["shell"]["element_size"] = 0.3
+    data["carbody"]["reduction"].update(n_modes=20, radius=0.45)
+    data["analysis"] = {"n_modes": 20}
+    data["track"] = {**data.get("track", {}), "speeds_kmh": [200.0, 350.0]}
+    (tmp_path / "own.yaml").write_text(yaml.safe_dump(data))
+    own_config = load_config(tmp_path / "own.yaml")
+    analysis = modal_analysis(own_config)
+    modes, n = analysis.modes, len(analysis.model.mesh.nodes)
+    f = np.concatenate([np.full(6, 1e-4), modes.frequency_hz])
+    shapes = np.concatenate([modes.rigid_body_shapes.T, modes.shapes.T]).reshape(26, n, 6)
+    (tmp_path / "body.frd").write_text(frd_text(analysis.model.mesh.nodes, f, shapes[:, :, :3]))
+    data["carbody"]["modes_file"] = "body.frd"
+    (tmp_path / "external.yaml").write_text(yaml.safe_dump(data))
+    a = comfort_summary(own_config)
+    b = comfort_summary(load_config(tmp_path / "external.yaml"))
+    assert_allclose(b.rms_mps2, a.rms_mps2, rtol=1e-4)
+    assert_allclose(b.sperling, a.sperling, rtol=1e-4)
