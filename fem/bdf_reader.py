@@ -5,19 +5,24 @@ bulk data throughout) in small (8-character), large (16-character, ``*``) or fre
 format, continuation lines joined; ``$`` starts a comment; numbers may drop the ``E`` of the
 exponent (``7.-3``).
 
-Read: ``GRID`` (basic coordinates), ``CQUAD4`` and ``CTRIA3`` (shells), ``PSHELL`` (one
+Read: ``GRID`` (basic coordinates), ``CQUAD4`` and ``CTRIA3`` (shells), ``CBAR`` and
+``CBEAM`` with ``PBAR`` and ``PBEAM`` (Euler-Bernoulli beams on their grids: A, I1, I2, J,
+NSM; the orientation vector X1-X3 or grid G0 spans plane 1, in which I1 bends), ``PSHELL`` (one
 homogeneous layer: ``MID2`` and ``MID3`` the membrane's material or blank for ``MID3``,
 ``12I/T^3`` = 1, ``TS/T`` = 5/6; ``NSM`` as mass per area), ``MAT1`` (E, nu or G, rho),
 ``CONM2`` (a mass at a grid), ``RBE3`` and ``RBE2`` (couplings, named ``RBE3_<eid>`` and
 ``RBE2_<eid>``, whose coupled grids an attachment point can move with) and ``SET1`` (a node set
 named ``SET1_<sid>``).
 
-Refused, with the card and its line: other element cards (CQUAD8, CTRIA6, CBAR, CBEAM, CROD,
+Refused, with the card and its line: other element cards (CQUAD8, CTRIA6, CROD, CBUSH,
 CHEXA, ...), a grid in another coordinate system (CP), a shell offset (ZOFFS) or corner
-thicknesses, a PSHELL whose layers differ, a CONM2 with an offset or coordinate system,
-``INCLUDE``. Listed as not read (for a warning): every other card (``PARAM``, ``EIGRL``,
-``SPC``, ...), a grid's output system (CD) and permanent constraints (PS), a CONM2's rotary
-inertia, MAT1's damping, an RBE2's rigid constraint (the patch stays elastic).
+thicknesses, a PSHELL whose layers differ, a beam's offsets, pin flags or warping, a product
+of inertia I12, a CONM2 with an offset or coordinate system, ``INCLUDE``.
+
+Listed as not read (for a warning): every other card (``PARAM``, ``EIGRL``, ``SPC``, ...), a
+grid's output system (CD) and permanent constraints (PS), a CONM2's rotary inertia, MAT1's
+damping, an RBE2's rigid constraint (the patch stays elastic), a PBEAM's properties beyond its
+end A (a taper), a PBAR's stress recovery points.
 
 Why not pyNastran (BSD-3, the field's library): its last release, 1.4.1, requires numpy < 2,
 which the rest of carbody's stack does not run on.
@@ -29,13 +34,15 @@ from pathlib import Path
 import numpy as np
 
 from .deck import UNITS, DeckError, build_deck
-from .properties import plate_section
+from .properties import general_beam_section, plate_section
 
 __all__ = ["read_bdf"]
 
 _ELEMENTS = {"CQUAD4": 4, "CTRIA3": 3}
-_READ = {"GRID", "PSHELL", "MAT1", "CONM2", "RBE3", "RBE2", "SET1", *_ELEMENTS}
-_REFUSED = {"CQUAD8", "CQUADR", "CQUAD", "CTRIA6", "CTRIAR", "CBAR", "CBEAM", "CROD", "CONROD",
+_BEAMS = ("CBAR", "CBEAM")
+_READ = {"GRID", "PSHELL", "PBAR", "PBEAM", "MAT1", "CONM2", "RBE3", "RBE2", "SET1", *_ELEMENTS,
+         *_BEAMS}
+_REFUSED = {"CQUAD8", "CQUADR", "CQUAD", "CTRIA6", "CTRIAR", "CROD", "CONROD",
             "CBUSH", "CELAS1", "CELAS2", "CHEXA", "CPENTA", "CTETRA", "CSHEAR", "CONM1", "CMASS1",
             "CMASS2", "MAT2", "MAT8", "MAT9", "PCOMP", "PCOMPG", "CORD2R", "CORD2C", "CORD2S",
             "CORD1R", "INCLUDE"}
@@ -67,10 +74,14 @@ def _numbers(values, where, what):
 
 def _physical_fields(line):
     """(name, data fields, large) of one line in any field format."""
-    if "," in line:  # free field: name, 8 data fields (4 if large), a continuation marker
+    if "," in line:  # free field: name, data fields, perhaps a continuation marker (+...)
         fields = [f.strip() for f in line.split(",")]
         large = fields[0].endswith("*")
-        return fields[0].upper(), fields[1:(5 if large else 9)], large
+        data = fields[1:]
+        width = 4 if large else 8
+        if len(data) > width and data[width].startswith("+"):
+            data = data[:width]
+        return fields[0].upper(), data, large
     line = line.expandtabs(8).ljust(80)
     name = line[:8].strip().upper()
     if name.endswith("*") or name == "*":
@@ -132,6 +143,7 @@ def read_bdf(path, units="m"):
         raise DeckError(f"{path}: cannot read ({e.strerror or e})") from e
     name = path.name
     grids, shells, pshells, mat1, masses, couplings, sets, ignored = {}, [], {}, {}, [], [], {}, []
+    beams, pbeams = [], {}
     for line, card, fields in _cards(text, name):
         where = f"{name}, line {line}: {card}"
         if card in _REFUSED:
@@ -166,6 +178,30 @@ def read_bdf(path, units="m"):
             if any(n is None for n in nodes):
                 raise DeckError(f"{where} {eid}: {k} grids expected")
             shells.append((eid, [int(n) for n in nodes], pid, where))
+        elif card in _BEAMS:
+            eid, pid, ga, gb = _numbers(f[:4], where, "beam fields")
+            x, offt = f[4:7], f[7]
+            if (card == "CBAR" and isinstance(offt, str) and offt not in ("GGG",)) or any(
+                    f[8:16]) or (card == "CBEAM" and any(f[16:18])):
+                raise DeckError(f"{where} {eid}: pin flags, offsets or warping are not "
+                                f"modelled (a beam on its two grids)")
+            if isinstance(x[0], int) and x[1] is None and x[2] is None:
+                orientation = ("G0", x[0])
+            else:
+                orientation = ("X", [float(v or 0.0) for v in _numbers(x, where, "X1-X3")])
+            beams.append((eid, (int(ga), int(gb)), pid, orientation, where))
+        elif card in ("PBAR", "PBEAM"):
+            values = _numbers(f[1:8], where, f"{card} fields")
+            i12 = values[4] if card == "PBEAM" else f[18]
+            if i12:
+                raise DeckError(f"{where} {f[0]}: I12 = {i12}: only principal axes")
+            if card == "PBEAM" and any(v is not None for v in f[8:]):
+                ignored.append((line, "PBEAM beyond end A (a taper is not modelled)"))
+            if card == "PBAR" and any(v is not None for v in f[8:16]):
+                ignored.append((line, "PBAR stress recovery points"))
+            mid, area, i1, i2 = values[:4]
+            torsion, nsm = (values[5], values[6]) if card == "PBEAM" else (values[4], values[5])
+            pbeams[f[0]] = (where, (mid, area, i1, i2, torsion, nsm))
         elif card == "PSHELL":
             pshells[f[0]] = (where, _numbers(f[1:8], where, "PSHELL fields"))
         elif card == "MAT1":
@@ -199,8 +235,56 @@ def read_bdf(path, units="m"):
         raise DeckError(f"{name}: no GRID")
     ids = list(grids)
     coordinates = np.asarray([grids[i] for i in ids], float) * length
+    beam_rows, beam_sections = [], {}
+    for eid, (ga, gb), pid, (kind, value), where in beams:
+        if ga not in grids or gb not in grids:
+            raise DeckError(f"{where} {eid}: grid {ga if ga not in grids else gb} not defined")
+        if kind == "G0":
+            if value not in grids:
+                raise DeckError(f"{where} {eid}: orientation grid G0 = {value} not defined")
+            v = np.subtract(grids[value], grids[ga])
+        else:
+            v = np.asarray(value, float)
+        axis = np.subtract(grids[gb], grids[ga])
+        if np.linalg.norm(np.cross(axis, v)) <= 1e-6 * np.linalg.norm(axis) * np.linalg.norm(v):
+            raise DeckError(f"{where} {eid}: its orientation vector is along the beam")
+        group = f"PBEAM_{pid}"
+        if group not in beam_sections:
+            beam_sections[group] = _pbeam(pid, pbeams, mat1, where, (length, stress, density))
+        beam_rows.append((eid, (ga, gb), group, v))
     return build_deck(name, ids, coordinates, shell_rows, sections, masses, sets, {},
-                      couplings, ignored)
+                      couplings, ignored, beam_rows, beam_sections)
+
+
+def _pbeam(pid, pbeams, mat1, where, scales):
+    """The BeamSection of a PBAR or PBEAM."""
+    length, stress, density = scales
+    if pid not in pbeams:
+        raise DeckError(f"{where}: PID {pid} is no PBAR or PBEAM")
+    at, (mid, area, i1, i2, torsion, nsm) = pbeams[pid]
+    if not area or not i1 or not i2:
+        raise DeckError(f"{at} {pid}: needs A, I1 and I2 > 0")
+    E, G, rho = _mat1(mid, mat1, at)
+    return general_beam_section(E * stress, G * stress, (rho or 0.0) * density,
+                                area * length**2, i1 * length**4, i2 * length**4,
+                                (torsion or 0.0) * length**4, (nsm or 0.0) * density * length**2)
+
+
+def _mat1(mid, mat1, where):
+    """E, G, rho of a MAT1, checked to be isotropic."""
+    if mid not in mat1:
+        raise DeckError(f"{where}: MID = {mid} is no MAT1")
+    mat, (E, G, nu, rho, _, _, _) = mat1[mid]
+    if E is None or E <= 0:
+        raise DeckError(f"{mat} {mid}: needs E > 0")
+    if nu is None:
+        if G is None:
+            raise DeckError(f"{mat} {mid}: needs NU (or G)")
+        nu = E / (2.0 * G) - 1.0
+    elif G is not None and abs(G - E / (2.0 * (1.0 + nu))) > 1e-3 * G:
+        raise DeckError(f"{mat} {mid}: G = {G} differs from E / (2 (1 + NU)) = "
+                        f"{E / (2.0 * (1.0 + nu)):.6g}: only isotropic materials")
+    return E, E / (2.0 * (1.0 + nu)), rho
 
 
 def _pshell(pid, pshells, mat1, where, scales):
@@ -217,19 +301,8 @@ def _pshell(pid, pshells, mat1, where, scales):
     if bending not in (None, 1.0) or (shear is not None and abs(shear - 5.0 / 6.0) > 1e-4):
         raise DeckError(f"{at} {pid}: 12I/T^3 = {bending}, TS/T = {shear}: only a homogeneous "
                         f"plate (1 and 0.833333)")
-    if mid1 not in mat1:
-        raise DeckError(f"{at} {pid}: MID1 = {mid1} is no MAT1")
-    mat, (E, G, nu, rho, _, _, ge) = mat1[mid1]
-    if E is None or E <= 0:
-        raise DeckError(f"{mat} {mid1}: needs E > 0")
-    if nu is None:
-        if G is None:
-            raise DeckError(f"{mat} {mid1}: needs NU (or G)")
-        nu = E / (2.0 * G) - 1.0
-    elif G is not None and abs(G - E / (2.0 * (1.0 + nu))) > 1e-3 * G:
-        raise DeckError(f"{mat} {mid1}: G = {G} differs from E / (2 (1 + NU)) = "
-                        f"{E / (2.0 * (1.0 + nu)):.6g}: only isotropic materials")
-    return plate_section(E * stress, nu, (rho or 0.0) * density, t * length,
+    E, G, rho = _mat1(mid1, mat1, at)
+    return plate_section(E * stress, E / (2.0 * G) - 1.0, (rho or 0.0) * density, t * length,
                          (nsm or 0.0) * density * length)
 
 

@@ -68,6 +68,10 @@ class Deck:
     ignored : tuple of (int or str, str)
         Where (line or card) and what of the deck was not read, for the caller to warn with.
     couplings : dict of str to Coupling
+    beam_section : fem.properties.BeamSection or None
+        One value per beam of ``mesh.beams`` (Euler-Bernoulli elements on the shell nodes).
+    beam_orientation : (n_beams, 3) float or None
+        Each beam's reference vector in its local x-z plane: ``EI_vertical`` bends in it.
     """
 
     mesh: ShellMesh
@@ -78,10 +82,12 @@ class Deck:
     element_sets: dict
     ignored: tuple
     couplings: dict = dataclasses.field(default_factory=dict)
+    beam_section: object = None
+    beam_orientation: np.ndarray | None = None
 
 
 def build_deck(name, node_ids, coordinates, shells, sections, masses=(), node_sets=None,
-               element_sets=None, couplings=(), ignored=()):
+               element_sets=None, couplings=(), ignored=(), beams=(), beam_sections=None):
     """The :class:`Deck` of a reader's tables.
 
     Parameters
@@ -101,6 +107,9 @@ def build_deck(name, node_ids, coordinates, shells, sections, masses=(), node_se
     couplings : sequence of (str, str, int, sequence of int, str)
         Name, kind, reference node, coupled nodes (deck numbers), where it was given.
     ignored : sequence of (int or str, str)
+    beams : sequence of (int, (int, int), str, (3,) float)
+        Element number, its two node numbers, its section's name, its orientation vector.
+    beam_sections : dict of str to fem.properties.BeamSection
 
     Returns
     -------
@@ -117,9 +126,14 @@ def build_deck(name, node_ids, coordinates, shells, sections, masses=(), node_se
         missing = [n for n in members if n not in defined]
         if missing:
             raise DeckError(f"{name}: element {e} uses node {missing[0]}, not defined")
-    used = sorted({defined[n] for _, members, _ in shells for n in members})
+    for e, members, _, _ in beams:
+        missing = [n for n in members if n not in defined]
+        if missing:
+            raise DeckError(f"{name}: element {e} uses node {missing[0]}, not defined")
+    used = sorted({defined[n] for _, members, _ in shells for n in members}
+                  | {defined[n] for _, members, _, _ in beams for n in members})
     if not used:
-        raise DeckError(f"{name}: no shell element")
+        raise DeckError(f"{name}: no shell or beam element")
     ids = all_ids[used]
     index = {int(i): k for k, i in enumerate(ids)}
     xyz = np.asarray(coordinates, float).reshape(-1, 3)
@@ -157,17 +171,29 @@ def build_deck(name, node_ids, coordinates, shells, sections, masses=(), node_se
         missing = [n for n in members if n not in defined]
         if missing:
             raise DeckError(f"{name}: node set {key}: node {missing[0]} is not defined")
+    beam_section = beam_orientation = None
+    if beams:
+        from .properties import BeamSection
+
+        per_beam = [beam_sections[section].broadcast(1) for _, _, section, _ in beams]
+        beam_section = BeamSection(**{f.name: np.concatenate([getattr(b, f.name)
+                                                              for b in per_beam])
+                                      for f in dataclasses.fields(BeamSection)})
+        beam_orientation = np.asarray([v for _, _, _, v in beams], float)
     mesh = ShellMesh(
         nodes=xyz[used],
         quads=np.asarray(quads, np.intp).reshape(-1, 4),
         triangles=np.asarray(triangles, np.intp).reshape(-1, 3),
         quad_groups=np.asarray(quad_groups, np.intp),
         triangle_groups=np.asarray(triangle_groups, np.intp),
-        group_names=tuple(groups),
+        group_names=tuple(groups) or ("beams",),
+        beams=np.asarray([[index[n] for n in members] for _, members, _, _ in beams],
+                         np.intp).reshape(-1, 2),
+        beam_groups=np.zeros(len(beams), np.intp),
     )
     return Deck(mesh=mesh, sections=dict(sections), node_masses=node_masses, node_ids=ids,
                 node_sets={k: np.asarray([index[n] for n in v if n in index], np.intp)
                            for k, v in node_sets.items()},
                 element_sets={k: np.asarray(v, int) for k, v in (element_sets or {}).items()},
                 ignored=tuple(sorted(ignored, key=lambda item: (str(type(item[0])), item[0]))),
-                couplings=coupled)
+                couplings=coupled, beam_section=beam_section, beam_orientation=beam_orientation)

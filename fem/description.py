@@ -112,12 +112,18 @@ class MeshDescription:
     point_masses : tuple of fem.carbody.PointMass
     node_masses : (n_nodes,) float, kg, optional
         Lumped translational masses at the nodes (a deck's ``*MASS``).
+    beam_section : fem.properties.BeamSection, optional
+        Of the mesh's beams, one value per beam (a deck's beam elements).
+    beam_orientation : (n_beams, 3) float, optional
+        Their reference vectors (fem.shell.shell_model).
     """
 
     mesh: ShellMesh
     sections: dict[str, ShellSection]
     point_masses: tuple[PointMass, ...] = ()
     node_masses: np.ndarray | None = None
+    beam_section: BeamSection | None = None
+    beam_orientation: np.ndarray | None = None
 
 
 def shell_total_mass(mesh, sections, frame_section=None, point_masses=()):
@@ -215,6 +221,7 @@ def carbody_model(description, n_modes=None, solver="auto"):
         equipment = patch_masses(d.mesh.nodes, d.point_masses) if d.point_masses else None
         if d.node_masses is not None:
             equipment = d.node_masses if equipment is None else equipment + d.node_masses
-        return shell_model(d.mesh, d.sections, equipment)
+        return shell_model(d.mesh, d.sections, equipment, frame_section=d.beam_section,
+                           beam_orientation=d.beam_orientation)
     raise ValueError(f"not a carbody description: {type(d).__name__}")
 

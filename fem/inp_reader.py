@@ -7,6 +7,11 @@ after a trailing comma):
 - ``*NSET`` and ``*ELSET`` (ids, names of other sets, ``GENERATE``);
 - ``*SHELL SECTION`` (``ELSET``, ``MATERIAL``; the thickness), ``*MATERIAL``, ``*ELASTIC``
   (isotropic E, nu), ``*DENSITY``;
+- ``*ELEMENT`` of type B31 (two-node beams, Euler-Bernoulli here) with ``*BEAM SECTION``
+  (``SECTION=RECT`` a, b; ``CIRC`` r; ``PIPE`` r, t: :func:`beam_shape`) or ``*BEAM GENERAL
+  SECTION`` (A, I11, I12 = 0, I22, J; E, G on the third line; ``DENSITY``), each with the
+  section's 1-direction ``n1`` on its second data line (required: it sets the orientation);
+  I11 bends the beam in its t-n2 plane (n2 = t x n1);
 - ``*MASS`` (``ELSET`` of MASS elements: a translational mass at each of their nodes);
 - couplings, as the nodes an attachment point of carbody moves with (reduction.attachment):
   ``*COUPLING`` (``CONSTRAINT NAME``, ``REF NODE``, ``SURFACE``) with ``*DISTRIBUTING`` or
@@ -19,7 +24,8 @@ after a trailing comma):
 Nodes, reference nodes and masses without a shell element: fem.deck.build_deck.
 
 What is refused, with its line: an element type carbody has no element for (S8R, S6, C3D8,
-B31, ...), a shell section with an ``OFFSET``, ``COMPOSITE`` or ``NODAL THICKNESS``, an
+B32, ...), a beam section of another shape, a general section with I12 != 0 or without its
+n1 line, a shell section with an ``OFFSET``, ``COMPOSITE`` or ``NODAL THICKNESS``, an
 anisotropic ``*ELASTIC``, a temperature-dependent property, ``*INCLUDE``, a node or element
 defined twice, a shell element without a section or a section without a material.
 
@@ -37,12 +43,15 @@ from pathlib import Path
 import numpy as np
 
 from .deck import UNITS, DeckError, build_deck
-from .properties import plate_section
+from .properties import general_beam_section, plate_section
 
-__all__ = ["SHELL_TYPES", "read_inp"]
+__all__ = ["BEAM_SHAPES", "BEAM_TYPES", "SHELL_TYPES", "beam_shape", "read_inp"]
 
 SHELL_TYPES = {"S3": 3, "S4": 4, "S4R": 4}
-_READ = {"NODE", "ELEMENT", "NSET", "ELSET", "SHELL SECTION", "MATERIAL", "ELASTIC", "DENSITY",
+BEAM_TYPES = {"B31": 2}
+BEAM_SHAPES = ("RECT", "CIRC", "PIPE")
+_READ = {"NODE", "ELEMENT", "NSET", "ELSET", "SHELL SECTION", "BEAM SECTION",
+         "BEAM GENERAL SECTION", "MATERIAL", "ELASTIC", "DENSITY",
          "MASS", "SURFACE", "COUPLING", "DISTRIBUTING", "KINEMATIC", "DISTRIBUTING COUPLING",
          "KINEMATIC COUPLING"}
 _REFUSED = {"INCLUDE": "an included file is not read; paste it into the deck"}
@@ -147,7 +156,7 @@ def read_inp(path, units="m"):
     node_ids, coordinates = [], []
     elements = {}  # id -> (type, node ids)
     element_sets, node_sets = {}, {}
-    materials, shell_sections, masses = {}, [], []
+    materials, shell_sections, masses, beam_sections = {}, [], [], []
     surfaces, couplings, coupling = {}, [], None
     ignored, material, in_step = [], None, False
     for number, keyword, parameters, rows in _blocks(text, name):
@@ -174,10 +183,12 @@ def read_inp(path, units="m"):
                     int(_floats(f, name, 1)[0]) for _, f in rows)
         elif keyword == "ELEMENT":
             kind = parameters.get("TYPE", "").upper()
-            if kind not in SHELL_TYPES and kind not in ("MASS", "DCOUP3D"):
+            if kind not in SHELL_TYPES and kind not in BEAM_TYPES and kind not in ("MASS",
+                                                                                 "DCOUP3D"):
                 raise DeckError(f"{where}: *ELEMENT, TYPE={kind or '?'}: carbody reads the shell "
-                                f"elements {', '.join(SHELL_TYPES)}, MASS and DCOUP3D only")
-            size = SHELL_TYPES.get(kind, 1)
+                                f"elements {', '.join(SHELL_TYPES)}, the beam "
+                                f"{', '.join(BEAM_TYPES)}, MASS and DCOUP3D only")
+            size = SHELL_TYPES.get(kind, BEAM_TYPES.get(kind, 1))
             ids = []
             for n, fields in rows:
                 values = _ints(fields, f"{name}, line {n}")
@@ -222,6 +233,8 @@ def read_inp(path, units="m"):
             thickness = _floats(rows[0][1], f"{name}, line {rows[0][0]}", 1)[0]
             shell_sections.append((number, parameters.get("ELSET", "").upper(),
                                    parameters.get("MATERIAL", "").upper(), thickness))
+        elif keyword in ("BEAM SECTION", "BEAM GENERAL SECTION"):
+            beam_sections.append(_beam_section_block(name, number, keyword, parameters, rows))
         elif keyword == "MASS":
             if not rows:
                 raise DeckError(f"{where}: *MASS without its value")
@@ -256,7 +269,7 @@ def read_inp(path, units="m"):
                                   "kind": kind, "members": ("LIST", members)})
                 ignored.append((number, "KINEMATIC COUPLING (its rigid constraint)"))
     parts = (node_ids, coordinates, elements, node_sets, element_sets, materials,
-             shell_sections, masses, surfaces, couplings)
+             shell_sections, masses, surfaces, couplings, beam_sections)
     return _assemble(name, parts, ignored, (length, mass, stress, density))
 
 
@@ -283,7 +296,7 @@ def _coupled_nodes(name, c, surfaces, node_sets):
 def _assemble(name, parts, ignored, scales):
     """The deck's tables for fem.deck.build_deck: sections resolved, masses and couplings."""
     (node_ids, coordinates, elements, node_sets, element_sets, materials, shell_sections,
-     masses, surfaces, couplings) = parts
+     masses, surfaces, couplings, beam_blocks) = parts
     length, mass, stress, density = scales
     groups, sections, section_of = [], {}, {}
     for line, elset, material, thickness in shell_sections:
@@ -340,5 +353,100 @@ def _assemble(name, parts, ignored, scales):
                 raise DeckError(f"{where}: *MASS, ELSET={elset}: element {e} is not a MASS "
                                 f"element")
             point_masses.append((n, value * mass, where))
+    beams, beam_sections = _beams(name, elements, element_sets, materials, beam_blocks,
+                                  np.asarray(coordinates, float), node_ids, scales)
     return build_deck(name, node_ids, np.asarray(coordinates, float) * length, shells, sections,
-                      point_masses, node_sets, element_sets, resolved, ignored)
+                      point_masses, node_sets, element_sets, resolved, ignored, beams,
+                      beam_sections)
+
+
+def beam_shape(kind, dimensions):
+    """Area, I11, I22 and torsion constant J of an Abaqus beam section shape.
+
+    ``RECT`` (a along n1, b along n2): A = a b, I11 = a b^3 / 12, I22 = b a^3 / 12, and
+    Saint-Venant's torsion constant of a rectangle of long side h and short side w, the series
+    ``h w^3 / 3 (1 - 192 w / (pi^5 h) sum_{n odd} tanh(n pi h / (2 w)) / n^5)`` (Timoshenko and
+    Goodier, *Theory of Elasticity*, torsion of a rectangular bar), summed to n = 99;
+    ``CIRC`` (r): pi r^4 / 4 and J = 2 I; ``PIPE`` (r outer, t wall): the annulus, J = 2 I.
+    """
+    if kind == "RECT":
+        a, b = dimensions[:2]
+        h, w = max(a, b), min(a, b)
+        n = np.arange(1, 100, 2)
+        series = np.sum(np.tanh(n * np.pi * h / (2.0 * w)) / n**5)
+        torsion = h * w**3 / 3.0 * (1.0 - 192.0 * w / (np.pi**5 * h) * series)
+        return a * b, a * b**3 / 12.0, b * a**3 / 12.0, torsion
+    if kind == "CIRC":
+        r = dimensions[0]
+        return np.pi * r**2, np.pi * r**4 / 4.0, np.pi * r**4 / 4.0, np.pi * r**4 / 2.0
+    r, t = dimensions[:2]
+    i = np.pi * (r**4 - (r - t) ** 4) / 4.0
+    return np.pi * (r**2 - (r - t) ** 2), i, i, 2.0 * i
+
+
+def _beam_section_block(name, number, keyword, parameters, rows):
+    """One *BEAM (GENERAL) SECTION block, checked: its element set, shape or data, n1."""
+    where = f"{name}, line {number}: *{keyword}"
+    kind = parameters.get("SECTION", "GENERAL" if "GENERAL" in keyword else "").upper()
+    if keyword == "BEAM SECTION" and kind not in BEAM_SHAPES:
+        raise DeckError(f"{where}, SECTION={kind or '?'}: carbody reads the shapes "
+                        f"{', '.join(BEAM_SHAPES)} (or a *BEAM GENERAL SECTION)")
+    if keyword == "BEAM GENERAL SECTION" and kind != "GENERAL":
+        raise DeckError(f"{where}, SECTION={kind}: only SECTION=GENERAL")
+    if len(rows) < 2:
+        raise DeckError(f"{where}: needs the section's n1 direction on its second data line")
+    dims = _floats(rows[0][1], f"{name}, line {rows[0][0]}", 5 if kind == "GENERAL" else
+                   {"RECT": 2, "CIRC": 1, "PIPE": 2}[kind])
+    n1 = _floats(rows[1][1], f"{name}, line {rows[1][0]}", 3)[:3]
+    block = {"where": where, "elset": parameters.get("ELSET", "").upper(), "kind": kind,
+             "dims": dims, "n1": n1, "material": parameters.get("MATERIAL", "").upper()}
+    if kind == "GENERAL":
+        if dims[2] != 0.0:
+            raise DeckError(f"{where}: I12 = {dims[2]}: only principal axes (I12 = 0)")
+        if len(rows) < 3:
+            raise DeckError(f"{where}: needs E and G on its third data line")
+        block["EG"] = _floats(rows[2][1], f"{name}, line {rows[2][0]}", 2)[:2]
+        block["density"] = float(parameters.get("DENSITY", 0.0) or 0.0)
+    return block
+
+
+def _beams(name, elements, element_sets, materials, blocks, coordinates, node_ids, scales):
+    """fem.deck.build_deck's beam rows and sections of the deck's B31 elements."""
+    length, _, stress, density = scales
+    at = {int(n): k for k, n in enumerate(node_ids)}
+    beams, sections, section_of = [], {}, {}
+    for b in blocks:
+        if b["elset"] not in element_sets:
+            raise DeckError(f"{b['where']}, ELSET={b['elset']}: no such element set")
+        if b["kind"] == "GENERAL":
+            (A, I11, _, I22, J), (E, G) = b["dims"], b["EG"]
+            E, G, rho = E * stress, G * stress, b["density"] * density
+        else:
+            m = materials.get(b["material"])
+            if m is None or "ELASTIC" not in m or "DENSITY" not in m:
+                raise DeckError(f"{b['where']}, MATERIAL={b['material']}: no such material with "
+                                f"*ELASTIC and *DENSITY")
+            (E, nu), (rho,) = m["ELASTIC"], m["DENSITY"]
+            E, rho = E * stress, rho * density
+            G = E / (2.0 * (1.0 + nu))
+            A, I11, I22, J = beam_shape(b["kind"], b["dims"])
+        # I11 about n1: bending in the t-n2 plane, carbody's local x-z plane with v_ref = n2
+        sections[b["elset"]] = general_beam_section(E, G, rho, A * length**2, I11 * length**4,
+                                                    I22 * length**4, J * length**4)
+        for e in element_sets[b["elset"]]:
+            if elements.get(e, ("",))[0] in BEAM_TYPES:
+                section_of[e] = (b["elset"], np.asarray(b["n1"], float), b["where"])
+    for e, (kind, members) in elements.items():
+        if kind not in BEAM_TYPES:
+            continue
+        if e not in section_of:
+            raise DeckError(f"{name}: {kind} element {e} has no *BEAM SECTION")
+        elset, n1, where = section_of[e]
+        if any(n not in at for n in members):
+            continue  # build_deck names the missing node
+        t = coordinates[at[members[1]]] - coordinates[at[members[0]]]
+        n2 = np.cross(t / np.linalg.norm(t), n1)
+        if np.linalg.norm(n2) < 1e-6 * np.linalg.norm(n1):
+            raise DeckError(f"{where}: n1 = {n1.tolist()} is along beam element {e}")
+        beams.append((e, tuple(members), elset, n2))
+    return beams, sections

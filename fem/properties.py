@@ -13,6 +13,7 @@ __all__ = [
     "BeamSection",
     "ShellSection",
     "box_frame_section",
+    "general_beam_section",
     "interpolate_sections",
     "plate_section",
     "thin_walled_box_inertias",
@@ -189,6 +190,21 @@ def box_frame_section(E, nu, rho, depth, width, thickness):
     return BeamSection(
         EA=E * area, EI_vertical=E * i_axial, EI_lateral=E * i_ring, GJ=G * torsion,
         mass_per_length=rho * area, polar_inertia=rho * (i_ring + i_axial),
+    )
+
+
+def general_beam_section(E, G, rho, area, I_vertical, I_lateral, torsion,
+                         nonstructural_mass_per_length=0.0):
+    """Beam section from its area (m^2), second moments (m^4) and torsion constant (m^4).
+
+    ``I_vertical`` is about the local y axis (bending in the local x-z plane), ``I_lateral``
+    about local z; the polar mass inertia is ``rho (I_vertical + I_lateral)`` (the section's
+    polar moment about its centroid). ``nonstructural_mass_per_length`` (kg/m) adds to the mass.
+    """
+    return BeamSection(
+        EA=E * area, EI_vertical=E * I_vertical, EI_lateral=E * I_lateral, GJ=G * torsion,
+        mass_per_length=rho * area + nonstructural_mass_per_length,
+        polar_inertia=rho * (I_vertical + I_lateral),
     )
 
 

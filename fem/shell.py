@@ -8,7 +8,7 @@ the same ``drilling`` factor with the same meaning (a penalty ``alpha G t_m`` pe
 the drilling rotation minus the membrane rotation), so quads and triangles mix in one mesh.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -111,7 +111,7 @@ def patch_masses(nodes, point_masses):
 _ASSEMBLY_BLOCK = 32768  # elements whose matrices are computed and scattered at a time
 
 
-def _element_kinds(mesh, nodes, sections, drilling, frame_section):
+def _element_kinds(mesh, nodes, sections, drilling, frame_section, beam_orientation=None):
     """The element kinds of a mesh: ``(connectivity, matrices)`` of each kind present.
 
     ``matrices(part)`` gives K and M of the elements ``part`` (a slice), in the global frame.
@@ -139,15 +139,23 @@ def _element_kinds(mesh, nodes, sections, drilling, frame_section):
             raise ValueError(f"the mesh has {len(beams)} frame beams but no frame_section")
         from .beam_euler_bernoulli import euler_bernoulli_matrices
 
+        section = frame_section.broadcast(len(beams))
+        if beam_orientation is None:
+            beam_orientation = np.array([1.0, 0.0, 0.0])  # ring frames: local z along the body
+        orientation = np.broadcast_to(np.asarray(beam_orientation, float), (len(beams), 3))
+
         def beam_matrices(part):
-            return euler_bernoulli_matrices(nodes[beams[part, 0]], nodes[beams[part, 1]],
-                                            np.array([1.0, 0.0, 0.0]), frame_section)
+            return euler_bernoulli_matrices(
+                nodes[beams[part, 0]], nodes[beams[part, 1]], orientation[part],
+                replace(section, **{f.name: getattr(section, f.name)[part]
+                                    for f in fields(section)}))
 
         kinds.append((beams, beam_matrices))
     return kinds
 
 
-def shell_model(mesh, sections, lumped_masses=None, drilling=1e-3, frame_section=None):
+def shell_model(mesh, sections, lumped_masses=None, drilling=1e-3, frame_section=None,
+                beam_orientation=None):
     """Assemble the stiffness and mass matrices of a shell mesh.
 
     Parameters
@@ -165,16 +173,19 @@ def shell_model(mesh, sections, lumped_masses=None, drilling=1e-3, frame_section
         ``G = E / (2 (1 + nu))``, so both store ``alpha G t_m rz^2 / 2`` per unit area under
         a drilling rotation without displacement (fem.shell_quad, fem.shell_triangle).
     frame_section : BeamSection, optional
-        Section of the ring-frame beams ``mesh.beams`` (Euler-Bernoulli elements sharing the
-        shell nodes, local z along the body axis; the frame's offset from the skin is not
-        modelled). Required when the mesh has beams.
+        Section of the beams ``mesh.beams`` (Euler-Bernoulli elements sharing the shell nodes;
+        an offset from the skin is not modelled), scalars or one value per beam. Required when
+        the mesh has beams.
+    beam_orientation : (3,) or (n_beams, 3) float, optional
+        Each beam's reference vector in its local x-z plane (fem.frames): its ``EI_vertical``
+        bends in that plane. Default the body axis x (ring frames).
 
     Returns
     -------
     ShellModel
     """
     nodes = np.asarray(mesh.nodes, float)
-    kinds = _element_kinds(mesh, nodes, sections, drilling, frame_section)
+    kinds = _element_kinds(mesh, nodes, sections, drilling, frame_section, beam_orientation)
     pattern = block_pattern([connectivity for connectivity, _ in kinds], len(nodes))
     K_data, M_data = np.zeros(len(pattern.indices)), np.zeros(len(pattern.indices))
     for kind, (connectivity, matrices) in enumerate(kinds):

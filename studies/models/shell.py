@@ -153,4 +153,5 @@ def deck_description(config):
     if x_min != 0.0:
         log.info("%s: deck shifted by %g m along x to start at x = 0", path.name, -x_min)
         mesh = dataclasses.replace(mesh, nodes=mesh.nodes - np.array([x_min, 0.0, 0.0]))
-    return MeshDescription(mesh, deck.sections, config.carbody.point_masses, deck.node_masses)
+    return MeshDescription(mesh, deck.sections, config.carbody.point_masses, deck.node_masses,
+                           deck.beam_section, deck.beam_orientation)
