@@ -257,4 +257,36 @@ def test_aluminium_box_tube_with_end_walls_agrees_with_ccx(tmp_path):
     span = np.array([mac[i][np.abs(own.frequency_hz - f) < 0.01 * f].sum()
                      for i, f in enumerate(external.frequency_hz)])
     assert np.all(span > 0.95), span
+    # a vehicle on the tube (light bogies 4 m apart, seats 0.4 m off the axis), on carbody's
+    # modes and on ccx's (RMS up to 1.7 % apart, 3 % asserted): the frequencies moving to ccx's
+    # explain most of it; what remains (ccx's shapes and mass normalisation) measured up to
+    # 1.1 %, 2 % asserted
+    import dataclasses
+
+    from studies.analyses.device_variants import device_ride
+    from studies.models.reduced_body import reduce_config
+
+    vehicle = {"carbody": {"modes": "fe", "damping_ratio": 0.02},
+               "bogies": {"semi_spacing": 2.0, "half_wheelbase": 0.6, "mass": 300.0,
+                          "pitch_inertia": 100.0, "primary_stiffness": 1e6,
+                          "primary_damping": 1e4, "secondary_stiffness": 1e5,
+                          "secondary_damping": 5e3}}
+    rides = {}
+    for name, extra in (("own", {}), ("ccx", {"modes_file": "body.frd"})):
+        (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump({
+            "carbody": {"model": "deck", "deck": {"file": "body.inp"}, **extra,
+                        "reduction": {"n_modes": 10, "seat_y": 0.4, "radius": 0.2}},
+            "analysis": {"n_modes": 10}, "vehicle": vehicle,
+            "track": {"speeds_kmh": [100.0, 200.0]}}))
+        config = load_config(tmp_path / f"{name}.yaml")
+        rides[name] = (config, reduce_config(config)[0])
+
+    def rms(config, body):
+        return np.array(device_ride(config, "configured", reduced=body).rms_mps2)
+
+    own_config, own_body = rides["own"]
+    ccx_config, ccx_body = rides["ccx"]
+    shifted = dataclasses.replace(own_body, frequency_hz=ccx_body.frequency_hz)
+    assert_allclose(rms(ccx_config, ccx_body), rms(own_config, shifted), rtol=0.02)
+    assert_allclose(rms(ccx_config, ccx_body), rms(own_config, own_body), rtol=0.03)
 
