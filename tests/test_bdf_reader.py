@@ -161,3 +161,37 @@ def test_a_nastran_deck_body_runs_through_the_command_line(body, tmp_path, capsy
     assert "not read" in caplog.text and "EIGRL" in caplog.text and "PARAM" in caplog.text
     assert main(["view", str(tmp_path / "deck.yaml"), "--html", str(tmp_path / "m.html")]) == 0
     assert (tmp_path / "m.html").stat().st_size > 10_000
+
+
+def test_the_vehicle_rides_on_a_nastran_deck_body_and_it_reduces(tmp_path):
+    # the built-in shell vehicle with solid panels, as a shell body and as a Nastran deck the
+    # test writes of its mesh: the same ride (grids to 10 digits: 1e-6 asserted); `carbody
+    # reduce` writes the deck body's exchange file
+    import yaml
+
+    from studies.analyses.ride_summary import comfort_summary
+    from studies.cli import main
+    from studies.config import DEFAULTS_DIR, load_config
+    from studies.models.carbody import build_model
+
+    data = yaml.safe_load((DEFAULTS_DIR / "wang2022_shell.yaml").read_text())
+    for key in ("double_skin", "frames", "total_mass"):
+        data["carbody"]["shell"].pop(key, None)
+    data["carbody"]["shell"]["element_size"] = 0.3
+    data["carbody"]["shell"]["material"]["E"] = 70e9  # MAT1 prints E as 7.00+10 exactly
+    data["carbody"]["reduction"].update(n_modes=20, radius=0.45)
+    data["track"] = {**data.get("track", {}), "speeds_kmh": [200.0, 350.0]}
+    (tmp_path / "shell.yaml").write_text(yaml.safe_dump(data))
+    shell_config = load_config(tmp_path / "shell.yaml")
+    model = build_model(shell_config)
+    text = nastran_deck(model.mesh, model.sections, mass_node=0)
+    (tmp_path / "body.bdf").write_text(text.replace(small("CONM2", 900001, 1, "", 250.0), ""))
+    data["carbody"] = {"model": "deck", "deck": {"file": "body.bdf"},
+                       "reduction": data["carbody"]["reduction"]}
+    (tmp_path / "deck.yaml").write_text(yaml.safe_dump(data))
+    a = comfort_summary(shell_config)
+    b = comfort_summary(load_config(tmp_path / "deck.yaml"))
+    assert_allclose(b.rms_mps2, a.rms_mps2, rtol=1e-6)
+    assert_allclose(b.sperling, a.sperling, rtol=1e-6)
+    assert main(["reduce", str(tmp_path / "deck.yaml"), "--out", str(tmp_path / "body")]) == 0
+    assert (tmp_path / "body.npz").exists() and (tmp_path / "body.yaml").exists()

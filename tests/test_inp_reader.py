@@ -274,3 +274,5 @@ def test_the_vehicle_rides_on_a_deck_body_as_on_the_body_it_was_written_from(tmp
     assert b.carbody_modes == "fe"
     assert_allclose(b.rms_mps2, a.rms_mps2, rtol=1e-6)
     assert_allclose(b.sperling, a.sperling, rtol=1e-6)
+    assert main(["reduce", str(tmp_path / "deck.yaml"), "--out", str(tmp_path / "body")]) == 0
+    assert (tmp_path / "body.npz").exists() and (tmp_path / "body.yaml").exists()
