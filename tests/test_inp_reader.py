@@ -167,6 +167,8 @@ def test_a_deck_body_has_the_modes_of_the_body_it_was_written_from(tmp_path, cap
     assert_allclose(deck.modes.frequency_hz, shell.modes.frequency_hz, rtol=1e-8)
     assert deck.modes.labels == shell.modes.labels
     assert "not read" in caplog.text and "*STEP" in caplog.text
+    assert main(["view", str(tmp_path / "deck.yaml"), "--html", str(tmp_path / "m.html")]) == 0
+    assert (tmp_path / "m.html").stat().st_size > 10_000
     for deck, message in (({"file": "none.inp"}, "carbody.deck.file: .*none.inp: cannot read"),
                           ({"file": "body.inp", "format": "stl"},
                            "carbody.deck.format: must be one of inp, bdf"),
