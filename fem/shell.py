@@ -8,6 +8,7 @@ the same ``drilling`` factor with the same meaning (a penalty ``alpha G t_m`` pe
 the drilling rotation minus the membrane rotation), so quads and triangles mix in one mesh.
 """
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
@@ -186,12 +187,25 @@ def shell_model(mesh, sections, lumped_masses=None, drilling=1e-3, frame_section
     """
     nodes = np.asarray(mesh.nodes, float)
     kinds = _element_kinds(mesh, nodes, sections, drilling, frame_section, beam_orientation)
-    pattern = block_pattern([connectivity for connectivity, _ in kinds], len(nodes))
-    K_data, M_data = np.zeros(len(pattern.indices)), np.zeros(len(pattern.indices))
-    for kind, (connectivity, matrices) in enumerate(kinds):
-        for start in range(0, len(connectivity), _ASSEMBLY_BLOCK):
-            Ke, Me = matrices(slice(start, start + _ASSEMBLY_BLOCK))
+    blocks = [(kind, start) for kind, (connectivity, _) in enumerate(kinds)
+              for start in range(0, len(connectivity), _ASSEMBLY_BLOCK)]
+    # one block's element matrices are computed in a thread while this one scatters the
+    # previous block (numpy releases the GIL): the same sums in the same order, overlapped
+    with ThreadPoolExecutor(max_workers=1) as worker:
+
+        def compute(i):
+            kind, start = blocks[i]
+            return worker.submit(kinds[kind][1], slice(start, start + _ASSEMBLY_BLOCK))
+
+        pending = compute(0) if blocks else None
+        pattern = block_pattern([connectivity for connectivity, _ in kinds], len(nodes))
+        K_data, M_data = np.zeros(len(pattern.indices)), np.zeros(len(pattern.indices))
+        for i, (kind, start) in enumerate(blocks):
+            Ke, Me = pending.result()
+            if i + 1 < len(blocks):
+                pending = compute(i + 1)
             scatter_elements(pattern, kind, start, (Ke, Me), (K_data, M_data))
+            del Ke, Me
     if lumped_masses is not None:
         lumped = np.zeros((len(nodes), 6))
         lumped[:, :3] = np.asarray(lumped_masses, float)[:, None]
