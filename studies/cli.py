@@ -26,6 +26,7 @@ import argparse
 import logging
 import sys
 
+import numpy as np
 import yaml
 
 from . import __version__
@@ -84,14 +85,22 @@ def _reproduce(args):
 
 
 def _export_inp(args):
-    from .models.carbody import build_model
+    from fem.shell import patch_masses
+
+    from .models.carbody import build_model, carbody_description
     from .report.inp_deck import write_inp
 
     config = _shell_config(args.config, "export-inp")
     model = build_model(config)
+    description = carbody_description(config)
+    masses = np.zeros(len(model.mesh.nodes))
+    if description.point_masses:
+        masses += patch_masses(model.mesh.nodes, description.point_masses)
+    if getattr(description, "node_masses", None) is not None:
+        masses += description.node_masses
     try:
         write_inp(args.out, model.mesh, model.sections, config.analysis.n_modes,
-                  shapes=args.shapes)
+                  shapes=args.shapes, node_masses=masses)
     except ValueError as e:
         raise UserError(str(e)) from e
     except OSError as e:

@@ -278,3 +278,27 @@ def test_the_vehicle_rides_on_a_deck_body_as_on_the_body_it_was_written_from(tmp
     assert_allclose(b.sperling, a.sperling, rtol=1e-6)
     assert main(["reduce", str(tmp_path / "deck.yaml"), "--out", str(tmp_path / "body")]) == 0
     assert (tmp_path / "body.npz").exists() and (tmp_path / "body.yaml").exists()
+
+
+def test_export_writes_point_masses_and_refuses_frames(tmp_path, capsys):
+    # nothing is lost silently: a body's point masses travel as MASS elements (the same total,
+    # the same nodes); ring frames, which a shell deck cannot hold, refuse the export
+    from studies.cli import main
+    from studies.config import load_config
+    from studies.models.carbody import build_model
+
+    body = {**SOLID_BODY, "point_masses": [{"x": 6.0, "y": 0.0, "z": 0.0, "mass": 800.0,
+                                            "patch_radius": 0.5}]}
+    (tmp_path / "shell.yaml").write_text(yaml.safe_dump({"carbody": body}))
+    assert main(["export-inp", str(tmp_path / "shell.yaml"), str(tmp_path / "body.inp")]) == 0
+    deck = read_inp(tmp_path / "body.inp")
+    assert deck.node_masses.sum() == pytest.approx(800.0, rel=1e-9)  # 10 printed digits
+    model = build_model(load_config(tmp_path / "shell.yaml"))
+    read = shell_model(deck.mesh, deck.sections, deck.node_masses)
+    assert sla.norm(read.M - model.M) <= 1e-9 * sla.norm(model.M)
+    framed = {**SOLID_BODY, "shell": {**SOLID_BODY["shell"], "frames": {
+        "spacing": 1.6, "depth": 0.12, "width": 0.06, "thickness": 0.004}}}
+    (tmp_path / "framed.yaml").write_text(yaml.safe_dump({"carbody": framed}))
+    assert main(["export-inp", str(tmp_path / "framed.yaml"), str(tmp_path / "f.inp")]) == 2
+    assert "beam elements (ring frames)" in capsys.readouterr().err
+    assert not (tmp_path / "f.inp").exists()

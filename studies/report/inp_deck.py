@@ -1,9 +1,10 @@
 """CalculiX / Abaqus input deck of a shell carbody: the independent cross-check.
 
 ``carbody export-inp CONFIG OUT.inp`` writes nodes, S4 (quads) and S3 (triangles) elements in
-one element set per panel group, a homogeneous ``*SHELL SECTION`` per group, the material and a
-free-free ``*FREQUENCY`` step. Run it with ``ccx -i OUT`` (without the ``.inp``); the
-frequencies are in ``OUT.dat``.
+one element set per panel group, a homogeneous ``*SHELL SECTION`` per group, the material, the
+lumped masses (point masses, a deck's masses) as MASS elements and a free-free ``*FREQUENCY``
+step. A body with beams (ring frames) is refused: the deck would lose them. Run it with
+``ccx -i OUT`` (without the ``.inp``); the frequencies are in ``OUT.dat``.
 
 A homogeneous shell section has one thickness: the deck uses the membrane thickness and a
 density that gives each group its mass per area (non-structural mass included). A double-skin
@@ -27,7 +28,8 @@ def _lines(values, per_line=16):
     return [", ".join(values[i : i + per_line]) for i in range(0, len(values), per_line)]
 
 
-def inp_deck(mesh, sections, n_modes=20, title="carbody shell model", shapes=False):
+def inp_deck(mesh, sections, n_modes=20, title="carbody shell model", shapes=False,
+             node_masses=None):
     """The text of a CalculiX/Abaqus deck for a shell mesh.
 
     Parameters
@@ -39,6 +41,9 @@ def inp_deck(mesh, sections, n_modes=20, title="carbody shell model", shapes=Fal
     shapes : bool
         Also ask for the mode shapes (``*NODE FILE``, ``U``) in ``OUT.frd``, which
         ``carbody.modes_file`` reads.
+    node_masses : (n_nodes,) float, kg, optional
+        Lumped translational masses (equipment, point masses): MASS elements, one ``*MASS``
+        per distinct value.
 
     Returns
     -------
@@ -75,14 +80,27 @@ def inp_deck(mesh, sections, n_modes=20, title="carbody shell model", shapes=Fal
             if np.any(np.asarray(groups) == g):
                 out += [f"*SHELL SECTION, ELSET={name.upper()}_{kind}, "
                         f"MATERIAL=MAT_{name.upper()}", f"{float(s.membrane_thickness):.10g}"]
+    if len(getattr(mesh, "beams", ())):
+        raise ValueError(f"the body has {len(mesh.beams)} beam elements (ring frames); the deck "
+                         f"holds shells and lumped masses only and would lose them")
+    if node_masses is not None and np.any(np.asarray(node_masses) > 0.0):
+        masses = np.asarray(node_masses, float)
+        values, groups = np.unique(masses[masses > 0.0], return_inverse=True)
+        carrying = np.flatnonzero(masses > 0.0)
+        for k, value in enumerate(values):
+            out.append(f"*ELEMENT, TYPE=MASS, ELSET=MASS_{k + 1}")
+            out += [f"{number + i}, {n + 1}" for i, n in enumerate(carrying[groups == k])]
+            number += int(np.count_nonzero(groups == k))
+            out += [f"*MASS, ELSET=MASS_{k + 1}", f"{value:.10g}"]
     out += ["*STEP", "*FREQUENCY", f"{n_modes + 6}", *(["*NODE FILE", "U"] if shapes else []),
             "*END STEP", ""]
     return "\n".join(out)
 
 
-def write_inp(path, mesh, sections, n_modes=20, shapes=False):
+def write_inp(path, mesh, sections, n_modes=20, shapes=False, node_masses=None):
     """Write :func:`inp_deck` to ``path`` atomically."""
-    write_text_atomic(path, inp_deck(mesh, sections, n_modes, shapes=shapes))
+    write_text_atomic(path, inp_deck(mesh, sections, n_modes, shapes=shapes,
+                                     node_masses=node_masses))
 
 
 _EIGEN_ROW = re.compile(r"^\s*(\d+)\s+([-+0-9.Ee]+)\s+([-+0-9.Ee]+)\s+([-+0-9.Ee]+)\s+")
