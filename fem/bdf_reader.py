@@ -29,11 +29,10 @@ which the rest of carbody's stack does not run on.
 """
 
 import re
-from pathlib import Path
 
 import numpy as np
 
-from .deck import UNITS, DeckError, build_deck
+from .deck import DeckError, build_deck, read_deck_file, unit_scales
 from .properties import general_beam_section, plate_section
 
 __all__ = ["read_bdf"]
@@ -133,15 +132,8 @@ def read_bdf(path, units="m"):
     DeckError
         What cannot be read, with its card and line (module docstring).
     """
-    if units not in UNITS:
-        raise DeckError(f"units: must be one of {', '.join(UNITS)}, got {units!r}")
-    length, mass, stress, density = UNITS[units]
-    path = Path(path)
-    try:
-        text = path.read_text(errors="replace")
-    except OSError as e:
-        raise DeckError(f"{path}: cannot read ({e.strerror or e})") from e
-    name = path.name
+    length, mass, stress, density = unit_scales(units)
+    text, name = read_deck_file(path)
     grids, shells, pshells, mat1, masses, couplings, sets, ignored = {}, [], {}, {}, [], [], {}, []
     beams, pbeams = [], {}
     for line, card, fields in _cards(text, name):

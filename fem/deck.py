@@ -12,12 +12,14 @@ Nastran) turn their cards into plain tables and :func:`build_deck` makes the :cl
 """
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 
 from .shell_mesh import ShellMesh
 
-__all__ = ["UNITS", "Coupling", "Deck", "DeckError", "build_deck"]
+__all__ = ["UNITS", "Coupling", "Deck", "DeckError", "build_deck", "read_deck_file",
+           "unit_scales"]
 
 # length, mass, stiffness (Pa) and density scale factors to SI of a deck's unit system
 UNITS = {"m": (1.0, 1.0, 1.0, 1.0),  # m, kg, s, N, Pa
@@ -26,6 +28,22 @@ UNITS = {"m": (1.0, 1.0, 1.0, 1.0),  # m, kg, s, N, Pa
 
 class DeckError(ValueError):
     """A deck that cannot be read as it stands; the message names the line or card."""
+
+
+def unit_scales(units):
+    """(length, mass, stress, density) factors to SI of a deck's unit system (:data:`UNITS`)."""
+    if units not in UNITS:
+        raise DeckError(f"units: must be one of {', '.join(UNITS)}, got {units!r}")
+    return UNITS[units]
+
+
+def read_deck_file(path):
+    """(text, file name) of a deck or result file; a DeckError if it cannot be read."""
+    path = Path(path)
+    try:
+        return path.read_text(errors="replace"), path.name
+    except OSError as e:
+        raise DeckError(f"{path}: cannot read ({e.strerror or e})") from e
 
 
 @dataclasses.dataclass(frozen=True)

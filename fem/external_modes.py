@@ -70,12 +70,12 @@ def modes_from_translations(K, M, rigid_body_modes, frequency_hz, translations, 
         raise ValueError(f"translations: {n} nodes for a model of {K.shape[0] // 6}")
     dof = np.arange(6 * n).reshape(n, 6)
     t, r = dof[:, :3].ravel(), dof[:, 3:].ravel()
-    K = K.tocsr()
+    K_r = K.tocsr()[r]  # the rotations' rows
     u = translations.reshape(m, 3 * n).T  # (3 n, m)
-    solve, _ = shift_invert_solver(K[r][:, r], solver)
+    solve, _ = shift_invert_solver(K_r[:, r], solver)
     shapes = np.zeros((6 * n, m))
     shapes[t] = u
-    shapes[r] = -np.asarray(solve(np.asarray(K[r][:, t] @ u)), float).reshape(3 * n, m)
+    shapes[r] = -np.asarray(solve(np.asarray(K_r[:, t] @ u)), float).reshape(3 * n, m)
     R = mass_orthonormalise(np.asarray(rigid_body_modes, float), M)
     shapes -= R @ (R.T @ (M @ shapes))
     mass = np.einsum("ij,ij->j", shapes, M @ shapes)

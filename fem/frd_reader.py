@@ -13,11 +13,10 @@ nodes too; the caller picks the nodes of its own model by number.
 """
 
 import dataclasses
-from pathlib import Path
 
 import numpy as np
 
-from .deck import DeckError
+from .deck import DeckError, read_deck_file
 
 __all__ = ["FrdModes", "read_frd_modes"]
 
@@ -66,12 +65,8 @@ def read_frd_modes(path):
     fem.deck.DeckError
         A file that is not an ASCII ``.frd`` of a frequency step with displacements.
     """
-    path = Path(path)
-    try:
-        lines = path.read_text(errors="replace").splitlines()
-    except OSError as e:
-        raise DeckError(f"{path}: cannot read ({e.strerror or e})") from e
-    name = path.name
+    text, name = read_deck_file(path)
+    lines = text.splitlines()
     ids, xyz, frequencies, modes = [], [], [], []
     block, current, i = None, None, 0
     while i < len(lines):

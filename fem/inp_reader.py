@@ -38,11 +38,10 @@ materials or masses, which are what the stiffness and the mass need.
 """
 
 import re
-from pathlib import Path
 
 import numpy as np
 
-from .deck import UNITS, DeckError, build_deck
+from .deck import DeckError, build_deck, read_deck_file, unit_scales
 from .properties import general_beam_section, plate_section
 
 __all__ = ["BEAM_SHAPES", "BEAM_TYPES", "SHELL_TYPES", "beam_shape", "read_inp"]
@@ -144,15 +143,8 @@ def read_inp(path, units="m"):
     DeckError
         What cannot be read, with its line (module docstring).
     """
-    if units not in UNITS:
-        raise DeckError(f"units: must be one of {', '.join(UNITS)}, got {units!r}")
-    length, mass, stress, density = UNITS[units]
-    path = Path(path)
-    try:
-        text = path.read_text(errors="replace")
-    except OSError as e:
-        raise DeckError(f"{path}: cannot read ({e.strerror or e})") from e
-    name = path.name
+    length, mass, stress, density = unit_scales(units)
+    text, name = read_deck_file(path)
     node_ids, coordinates = [], []
     elements = {}  # id -> (type, node ids)
     element_sets, node_sets = {}, {}

@@ -4,11 +4,11 @@ gives carbody's own model of that body; what the reader does not model is refuse
 card and line, or listed.
 """
 
-import dataclasses
 
 import numpy as np
 import pytest
 import scipy.sparse.linalg as sla
+from decks import mixed_tube, solid_panel_vehicle
 from numpy.testing import assert_allclose
 
 from fem.bdf_reader import read_bdf
@@ -16,7 +16,6 @@ from fem.deck import DeckError
 from fem.eigen import free_free_modes
 from fem.properties import plate_section
 from fem.shell import shell_model
-from fem.shell_carbody import extruded_carbody
 
 THICKNESS = {"floor": 0.006, "side": 0.004, "roof": 0.003, "end": 0.005}
 
@@ -55,16 +54,7 @@ def nastran_deck(mesh, sections, mass_node):
 
 @pytest.fixture(scope="module")
 def body():
-    mesh = extruded_carbody(8.0, 2.0, 2.0, corner_radius=0.3, element_size=0.25, end_walls=True,
-                            windows={"count": 2, "width": 1.0, "height": 0.6, "sill": 0.9})
-    floor = np.flatnonzero(mesh.quad_groups == mesh.group_names.index("floor"))[::2]
-    q = mesh.quads[floor]
-    mesh = dataclasses.replace(
-        mesh, quads=np.delete(mesh.quads, floor, axis=0),
-        quad_groups=np.delete(mesh.quad_groups, floor),
-        triangles=np.vstack([mesh.triangles, q[:, [0, 1, 2]], q[:, [0, 2, 3]]]),
-        triangle_groups=np.concatenate([mesh.triangle_groups, mesh.quad_groups[floor],
-                                        mesh.quad_groups[floor]]))
+    mesh = mixed_tube()
     # the MAT1 card prints E as 7.00+10 (8 characters): exactly 70 GPa
     sections = {g: plate_section(70e9, 0.33, 2700.0, THICKNESS[g]) for g in mesh.group_names}
     return mesh, sections
@@ -171,16 +161,11 @@ def test_the_vehicle_rides_on_a_nastran_deck_body_and_it_reduces(tmp_path):
 
     from studies.analyses.ride_summary import comfort_summary
     from studies.cli import main
-    from studies.config import DEFAULTS_DIR, load_config
+    from studies.config import load_config
     from studies.models.carbody import build_model
 
-    data = yaml.safe_load((DEFAULTS_DIR / "wang2022_shell.yaml").read_text())
-    for key in ("double_skin", "frames", "total_mass"):
-        data["carbody"]["shell"].pop(key, None)
-    data["carbody"]["shell"]["element_size"] = 0.3
+    data = solid_panel_vehicle()
     data["carbody"]["shell"]["material"]["E"] = 70e9  # MAT1 prints E as 7.00+10 exactly
-    data["carbody"]["reduction"].update(n_modes=20, radius=0.45)
-    data["track"] = {**data.get("track", {}), "speeds_kmh": [200.0, 350.0]}
     (tmp_path / "shell.yaml").write_text(yaml.safe_dump(data))
     shell_config = load_config(tmp_path / "shell.yaml")
     model = build_model(shell_config)

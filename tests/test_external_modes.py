@@ -11,6 +11,7 @@ tests/test_calculix.py does the same on the ``.frd`` ccx writes.
 import numpy as np
 import pytest
 import yaml
+from decks import solid_panel_vehicle
 from numpy.testing import assert_allclose
 
 from fem.deck import DeckError
@@ -109,15 +110,9 @@ def test_the_vehicle_rides_on_a_files_modes_as_on_its_own(tmp_path):
     # the built-in vehicle on a solid-panel shell body (element 0.3 m), with its own modes and
     # with the same modes through an .frd (6 printed digits): the same ride to 1e-4
     from studies.analyses.ride_summary import comfort_summary
-    from studies.config import DEFAULTS_DIR
 
-    data = yaml.safe_load((DEFAULTS_DIR / "wang2022_shell.yaml").read_text())
-    for key in ("double_skin", "frames", "total_mass"):
-        data["carbody"]["shell"].pop(key, None)
-    data["carbody"]["shell"]["element_size"] = 0.3
-    data["carbody"]["reduction"].update(n_modes=20, radius=0.45)
+    data = solid_panel_vehicle()
     data["analysis"] = {"n_modes": 20}
-    data["track"] = {**data.get("track", {}), "speeds_kmh": [200.0, 350.0]}
     (tmp_path / "own.yaml").write_text(yaml.safe_dump(data))
     own_config = load_config(tmp_path / "own.yaml")
     analysis = modal_analysis(own_config)

@@ -7,12 +7,12 @@ K and M to rounding (the deck prints 10 significant digits: relative 1e-10) and 
 frequencies.
 """
 
-import dataclasses
 
 import numpy as np
 import pytest
 import scipy.sparse.linalg as sla
 import yaml
+from decks import mixed_tube, solid_panel_vehicle
 from numpy.testing import assert_allclose
 
 from fem.deck import DeckError
@@ -20,7 +20,6 @@ from fem.eigen import free_free_modes
 from fem.inp_reader import read_inp
 from fem.properties import plate_section
 from fem.shell import shell_model
-from fem.shell_carbody import extruded_carbody
 from studies.report.inp_deck import inp_deck
 
 ALUMINIUM = (70e9, 0.33, 2700.0)
@@ -29,18 +28,7 @@ THICKNESS = {"floor": 0.006, "side": 0.004, "roof": 0.003, "end": 0.005}
 
 @pytest.fixture(scope="module")
 def body():
-    mesh = extruded_carbody(8.0, 2.0, 2.0, corner_radius=0.3, element_size=0.25, end_walls=True,
-                            windows={"count": 2, "width": 1.0, "height": 0.6, "sill": 0.9},
-                            doors={"count": 1, "width": 0.8, "height": 1.6, "first_x": 4.0})
-    # half the floor's quads split into triangles, so that S3 travels too
-    floor = np.flatnonzero(mesh.quad_groups == mesh.group_names.index("floor"))[::2]
-    q = mesh.quads[floor]
-    mesh = dataclasses.replace(
-        mesh, quads=np.delete(mesh.quads, floor, axis=0),
-        quad_groups=np.delete(mesh.quad_groups, floor),
-        triangles=np.vstack([mesh.triangles, q[:, [0, 1, 2]], q[:, [0, 2, 3]]]),
-        triangle_groups=np.concatenate([mesh.triangle_groups, mesh.quad_groups[floor],
-                                        mesh.quad_groups[floor]]))
+    mesh = mixed_tube(doors={"count": 1, "width": 0.8, "height": 1.6, "first_x": 4.0})
     sections = {g: plate_section(*ALUMINIUM, THICKNESS[g]) for g in mesh.group_names}
     return mesh, sections
 
@@ -257,15 +245,9 @@ def test_the_vehicle_rides_on_a_deck_body_as_on_the_body_it_was_written_from(tmp
     # and as its exported deck: the same ride, to the deck's 10 digits
     from studies.analyses.ride_summary import comfort_summary
     from studies.cli import main
-    from studies.config import DEFAULTS_DIR, load_config
+    from studies.config import load_config
 
-    data = yaml.safe_load((DEFAULTS_DIR / "wang2022_shell.yaml").read_text())
-    shell = data["carbody"]["shell"]
-    for key in ("double_skin", "frames", "total_mass"):
-        shell.pop(key, None)
-    shell["element_size"] = 0.3
-    data["carbody"]["reduction"].update(n_modes=20, radius=0.45)  # patches on the 0.3 m mesh
-    data["track"] = {**data.get("track", {}), "speeds_kmh": [200.0, 350.0]}
+    data = solid_panel_vehicle()
     (tmp_path / "shell.yaml").write_text(yaml.safe_dump(data))
     assert main(["export-inp", str(tmp_path / "shell.yaml"), str(tmp_path / "body.inp")]) == 0
     data["carbody"] = {"model": "deck", "deck": {"file": "body.inp"},

@@ -18,8 +18,6 @@ changed mesh is visible and still compared.
 
 import dataclasses
 import datetime
-import hashlib
-import json
 from pathlib import Path
 
 import numpy as np
@@ -29,10 +27,10 @@ from scipy.spatial import cKDTree
 from fem.mac import match_modes
 
 from .. import __version__
-from ..config import config_to_dict
 from ..errors import ConfigError
 from ..files import write_text_atomic
 from ..models.modes import modal_analysis
+from ..models.reduced_body import carbody_digest
 
 __all__ = ["FREQUENCY_RTOL", "MAC_MIN", "SAMPLE_NODES", "SCHEMA", "CheckResult", "check_modes",
            "format_check", "golden_record", "read_golden", "write_golden"]
@@ -89,12 +87,6 @@ class CheckResult:
         return all(row.status in ("ok", "swap") for row in self.rows)
 
 
-def _carbody_sha256(config):
-    carbody = config_to_dict(config)["carbody"]
-    carbody.pop("reduction", None)
-    return hashlib.sha256(json.dumps(carbody, sort_keys=True).encode()).hexdigest()
-
-
 def _sample(nodes, count=SAMPLE_NODES):
     """Indices of up to ``count`` nodes spread evenly over the numbering."""
     return np.unique(np.linspace(0, len(nodes) - 1, min(count, len(nodes))).round().astype(int))
@@ -139,7 +131,7 @@ def golden_record(config, analysis=None, n_modes=None):
         "schema": SCHEMA,
         "provenance": {
             "config": str(config.source),
-            "carbody_sha256": _carbody_sha256(config),
+            "carbody_sha256": carbody_digest(config),
             "carbody_version": __version__,
             "date": datetime.date.today().isoformat(),
             "n_dof": int(analysis.model.K.shape[0]),

@@ -25,7 +25,7 @@ from ..config.mesh_file import mesh_extent
 from ..config.schema import config_path
 
 __all__ = ["attachment_points", "damping_function", "fe_reduced_body", "kept_modes",
-           "reduce_config", "reduction_file", "reduction_source", "solve_config",
+           "carbody_digest", "reduce_config", "reduction_file", "reduction_source", "solve_config",
            "with_fe_carbody", "format_reduction_table"]
 
 log = logging.getLogger(__name__)
@@ -133,13 +133,17 @@ def with_fe_carbody(config):
                                                                    carbody=carbody))
 
 
-def reduction_source(config, model):
-    """Provenance written to the manifest: model kind, size, length and the carbody's hash."""
+def carbody_digest(config):
+    """sha256 of the config's ``carbody`` section without ``reduction``: what sets its modes."""
     carbody = config_to_dict(config)["carbody"]
     carbody.pop("reduction", None)
-    digest = hashlib.sha256(json.dumps(carbody, sort_keys=True).encode()).hexdigest()
+    return hashlib.sha256(json.dumps(carbody, sort_keys=True).encode()).hexdigest()
+
+
+def reduction_source(config, model):
+    """Provenance written to the manifest: model kind, size, length and the carbody's hash."""
     return {"model": config.carbody.model, "config": str(config.source),
-            "carbody_sha256": digest, "length": float(config.carbody.length),
+            "carbody_sha256": carbody_digest(config), "length": float(config.carbody.length),
             "n_dof": int(model.K.shape[0])}
 
 
