@@ -73,7 +73,8 @@ class ShellDescription:
     underframe : dict, optional
         Sole bars, bolsters, cross-members, stringers (fem.shell_underframe).
     sections : dict of str to fem.properties.ShellSection
-        One per panel group (floor, side, roof, end), non-structural mass included.
+        One per panel group (floor, side, roof, end), non-structural mass included, and one
+        per underframe member modelled as plates (its web, named as the member).
     frame_section : fem.properties.BeamSection, optional
         Required with ``frames``.
     member_sections : dict of str to fem.properties.BeamSection
@@ -83,7 +84,8 @@ class ShellDescription:
         Equipment, each spread over the nodes within its ``patch_radius``.
     total_mass : float, kg, optional
         The mass the body, equipment included, must have: the difference to the mass of
-        ``sections``, frames and equipment is spread uniformly over the shell area.
+        ``sections``, frames and equipment is spread uniformly over the panels (floor, side,
+        roof, end walls; not over plate webs of the underframe).
     nonstructural_mass_per_area : float, kg/m^2
         The part of every section's ``mass_per_area`` that is not structure (for the message
         when the structure alone is heavier than ``total_mass``).
@@ -211,7 +213,11 @@ def _beams(d, mesh):
 
 def _to_total_mass(d, mesh, beam_section):
     """The sections of ``d`` with the non-structural mass that gives ``d.total_mass``."""
-    mass, area = shell_total_mass(mesh, d.sections, beam_section, d.point_masses)
+    from .shell_carbody import GROUP_NAMES
+    from .shell_mesh import mesh_area
+
+    mass, _ = shell_total_mass(mesh, d.sections, beam_section, d.point_masses)
+    area = sum(a for g, a in mesh_area(mesh).items() if g in GROUP_NAMES)
     structural = mass - d.nonstructural_mass_per_area * area
     nonstructural = (d.total_mass - structural) / area
     if nonstructural < 0:
@@ -219,7 +225,7 @@ def _to_total_mass(d, mesh, beam_section):
                              f"than {d.total_mass:.0f} kg")
     extra = nonstructural - d.nonstructural_mass_per_area
     return {g: dataclasses.replace(s, mass_per_area=s.mass_per_area + extra)
-            for g, s in d.sections.items()}
+            if g in GROUP_NAMES else s for g, s in d.sections.items()}
 
 
 def carbody_model(description, n_modes=None, solver="auto"):

@@ -16,6 +16,8 @@ Mesh layout
   ``n_ring = 2 n_floor + 2 n_wall + 4 n_arc``. Every tube quad is a planar rectangle.
   End-wall nodes not on the rings follow (the x = 0 wall, then x = length), and their
   quads follow the tube's.
+  Nodes of plate underframe webs (fem.shell_underframe.web_plates) come last, and so do
+  their quads and cap beams.
 - Faces are counter-clockwise seen from outside: normals point out of the body.
 - Groups: ``GROUP_NAMES = ("floor", "side", "roof", "end")``. The lower arcs belong to "side"
   (the side sill), the upper arcs to "roof" (the cant rail).
@@ -48,8 +50,11 @@ from .shell_underframe import (
     FRAME,
     MEMBER_NAMES,
     check_keys,
+    member_lines,
     member_stations,
+    plate_members,
     underframe_beams,
+    web_plates,
 )
 
 __all__ = ["GROUP_NAMES", "extruded_carbody", "section_ring", "wang2022_default"]
@@ -238,12 +243,14 @@ def extruded_carbody(length, width, height, corner_radius=0.0, element_size=0.25
     underframe : dict, optional
         Sole bars, bolsters, cross-members and stringers under the floor
         (fem.shell_underframe: keys ``sole_bar``, ``bolster``, ``cross_members``,
-        ``stringers``).
+        ``stringers``), each as beams or as plates.
 
     Returns
     -------
     ShellMesh
-        Quads only; groups ``GROUP_NAMES``; see the module docstring for the numbering.
+        Quads only; groups ``GROUP_NAMES`` and then, if members are plates, one group per
+        such member kind (its web; named as in fem.shell_underframe.MEMBER_NAMES); see the
+        module docstring for the numbering.
     """
     if min(length, width, height, element_size) <= 0:
         raise ValueError("length, width, height and element_size must be > 0, got "
@@ -293,8 +300,8 @@ def extruded_carbody(length, width, height, corner_radius=0.0, element_size=0.25
     if not e_frame >= 0:
         raise ValueError(f"frames: eccentricity must be >= 0 m, got {e_frame!r}")
     beam_offsets = e_frame * np.tile(inward, (len(stations), 1))[keep_beam.ravel()]
-    floor_beams, members, floor_offsets = underframe_beams(
-        underframe, x, floor_y, n_ring, bolster_x, cross_x, stringer_y, tol)
+    lines = member_lines(underframe, x, floor_y, n_ring, bolster_x, cross_x, stringer_y, tol)
+    floor_beams, members, floor_offsets = underframe_beams(underframe, lines)
     beams = np.concatenate([beams, floor_beams])
     beam_groups = np.concatenate([beam_groups, np.full(len(floor_beams), FLOOR)])
     beam_offsets = np.concatenate([beam_offsets, floor_offsets])
@@ -312,9 +319,25 @@ def extruded_carbody(length, width, height, corner_radius=0.0, element_size=0.25
             faces.append(number[wall_quads if sign > 0 else wall_quads[:, ::-1]])
         nodes, quads = np.concatenate(parts), np.concatenate(faces)
         quad_groups = np.concatenate([quad_groups, np.full(2 * len(wall_quads), END)])
+    group_names = GROUP_NAMES
+    plates = plate_members(underframe, lines)
+    if plates:
+        levels = _grid([0.0, *(height for _, height, _ in plates)], h, tol)
+        web_nodes, web_quads, quad_line, caps, cap_line = web_plates(
+            nodes, [p[0] for p in plates], [p[1] for p in plates], levels, tol)
+        kind = np.array([p[2] for p in plates])
+        present = sorted(set(kind.tolist()))
+        group_names = GROUP_NAMES + tuple(MEMBER_NAMES[m] for m in present)
+        group_of = {m: len(GROUP_NAMES) + i for i, m in enumerate(present)}
+        nodes, quads = np.concatenate([nodes, web_nodes]), np.concatenate([quads, web_quads])
+        quad_groups = np.concatenate([quad_groups, [group_of[m] for m in kind[quad_line]]])
+        beams = np.concatenate([beams, caps])
+        beam_groups = np.concatenate([beam_groups, np.full(len(caps), FLOOR)])
+        beam_offsets = np.concatenate([beam_offsets, np.zeros((len(caps), 3))])
+        beam_members = np.concatenate([beam_members, kind[cap_line]])
     mesh = ShellMesh(nodes=nodes, quads=quads, triangles=np.zeros((0, 3), np.intp),
                      quad_groups=quad_groups, triangle_groups=np.zeros(0, np.intp),
-                     group_names=GROUP_NAMES, beams=beams, beam_groups=beam_groups,
+                     group_names=group_names, beams=beams, beam_groups=beam_groups,
                      beam_offsets=beam_offsets, beam_members=beam_members,
                      member_names=MEMBER_NAMES)
     if len(openings):

@@ -16,6 +16,15 @@ Layout on the extruded body (fem.shell_carbody):
   ``first_x`` is given), except where a bolster is;
 - ``stringer``: along x at each floor line ``y`` (put into the floor grid).
 
+A member is a beam (``model: beam``, the default) or, where the user prefers, plates
+(``model: plates``): a vertical web of shell quads hanging ``web_height`` m from the floor's
+mid-surface (fem.shell_carbody puts its rows ``element_size`` apart at most), with the flange
+as a beam cap along the web's lower edge (:func:`flange_cap_section`). Webs that cross share
+the nodes of their common vertical line, so a cross-member is welded to the sole bar's web.
+With the floor as its upper flange such a member is an open I (or T) section: web shear,
+shear lag and the local modes of the web are in the model, and the seats and hangers attach
+to the flange.
+
 The member names are those of :data:`MEMBER_NAMES`, which also holds the ring frames' name.
 """
 
@@ -26,15 +35,17 @@ import numpy as np
 
 from .properties import general_beam_section
 
-__all__ = ["MEMBER_NAMES", "UNDERFRAME_KEYS", "box_member_section", "check_keys",
-           "member_section", "member_stations", "underframe_beams"]
+__all__ = ["MEMBER_NAMES", "MODELS", "UNDERFRAME_KEYS", "box_member_section", "check_keys",
+           "flange_cap_section", "member_lines", "member_section", "member_stations",
+           "plate_members", "underframe_beams", "web_plates"]
 
 MEMBER_NAMES = ("frame", "sole_bar", "bolster", "cross_member", "stringer")
 FRAME, SOLE_BAR, BOLSTER, CROSS_MEMBER, STRINGER = range(len(MEMBER_NAMES))
 UNDERFRAME_KEYS = ("sole_bar", "bolster", "cross_members", "stringers")
-_MEMBER_KEYS = {"sole_bar": ("eccentricity",), "bolster": ("x", "eccentricity"),
-                "cross_members": ("pitch", "first_x", "eccentricity"),
-                "stringers": ("y", "eccentricity")}
+MODELS = ("beam", "plates")
+_COMMON = ("model", "eccentricity", "web_height")
+_MEMBER_KEYS = {"sole_bar": _COMMON, "bolster": ("x", *_COMMON),
+                "cross_members": ("pitch", "first_x", *_COMMON), "stringers": ("y", *_COMMON)}
 
 
 def check_keys(spec, allowed, what):
@@ -46,11 +57,14 @@ def check_keys(spec, allowed, what):
             raise ValueError(f"{what}: unknown key {key!r}{hint}; allowed: {', '.join(allowed)}")
 
 
-def _eccentricity(spec, what):
-    e = spec.get("eccentricity")
-    if e is None or not np.isfinite(e) or e < 0:
-        raise ValueError(f"{what}.eccentricity must be >= 0 m, got {e!r}")
-    return float(e)
+def _check_member(spec, what):
+    model = spec.get("model", "beam")
+    if model not in MODELS:
+        raise ValueError(f"{what}.model must be one of {', '.join(MODELS)}, got {model!r}")
+    key, bound = ("eccentricity", ">= 0") if model == "beam" else ("web_height", "> 0")
+    value = spec.get(key)
+    if value is None or not np.isfinite(value) or value < 0 or (value == 0 and bound == "> 0"):
+        raise ValueError(f"{what}.{key} must be {bound} m for a {model!r} member, got {value!r}")
 
 
 def member_stations(underframe, length, width, corner_radius, tol):
@@ -74,7 +88,7 @@ def member_stations(underframe, length, width, corner_radius, tol):
     for key, allowed in _MEMBER_KEYS.items():
         if u.get(key) is not None:
             check_keys(u[key], allowed, f"underframe.{key}")
-            _eccentricity(u[key], f"underframe.{key}")
+            _check_member(u[key], f"underframe.{key}")
     bolster_x = np.sort(np.asarray((u.get("bolster") or {}).get("x") or [], float))
     if np.any((bolster_x < -tol) | (bolster_x > length + tol)):
         raise ValueError(f"underframe.bolster.x: {bolster_x.tolist()} m must lie on the body "
@@ -103,8 +117,8 @@ def member_stations(underframe, length, width, corner_radius, tol):
     return bolster_x, cross_x, stringer_y
 
 
-def underframe_beams(underframe, x, floor_y, n_ring, bolster_x, cross_x, stringer_y, tol):
-    """The underframe's beams on the tube grid of fem.shell_carbody (before openings).
+def member_lines(underframe, x, floor_y, n_ring, bolster_x, cross_x, stringer_y, tol):
+    """The floor-node lines the underframe's members run along (tube grid, before openings).
 
     Parameters
     ----------
@@ -119,45 +133,131 @@ def underframe_beams(underframe, x, floor_y, n_ring, bolster_x, cross_x, stringe
 
     Returns
     -------
+    list of (str, int, list of (n,) int)
+        Per member present: its key in :data:`UNDERFRAME_KEYS`, its index in
+        :data:`MEMBER_NAMES` and its lines, each the node numbers ``station * n_ring +
+        ring_point`` in order along the member.
+    """
+    u = underframe or {}
+    n_floor, n_x = len(floor_y) - 1, len(x) - 1
+    along = [np.arange(n_x + 1) * n_ring + j for j in range(n_floor + 1)]  # on ring point j
+
+    def across(stations):
+        at = np.searchsorted(x, np.asarray(stations) - tol)
+        return [k * n_ring + np.arange(n_floor + 1) for k in at]
+
+    out = []
+    if u.get("sole_bar") is not None:
+        out.append(("sole_bar", SOLE_BAR, [along[0], along[n_floor]]))
+    if len(bolster_x):
+        out.append(("bolster", BOLSTER, across(bolster_x)))
+    if len(cross_x):
+        out.append(("cross_members", CROSS_MEMBER, across(cross_x)))
+    if len(stringer_y):
+        j = np.searchsorted(floor_y, stringer_y - tol)
+        out.append(("stringers", STRINGER, [along[i] for i in j]))
+    return out
+
+
+def _pairs(line):
+    return np.column_stack([line[:-1], line[1:]])
+
+
+def underframe_beams(underframe, lines):
+    """The beams of the members modelled as beams (``model: beam``, the default).
+
+    Parameters
+    ----------
+    underframe : dict
+    lines : from :func:`member_lines`
+
+    Returns
+    -------
     beams : (n_beams, 2) int
-        Node numbers ``station * n_ring + ring_point``.
     members : (n_beams,) int
         Index in :data:`MEMBER_NAMES`.
     offsets : (n_beams, 3) float, m
         ``(0, 0, -eccentricity)``: below the floor.
     """
-    u = underframe or {}
-    n_floor, n_x = len(floor_y) - 1, len(x) - 1
-    k = np.arange(n_x)
     beams, members, offsets = [], [], []
-
-    def add(b, member, key):  # the eccentricities were checked by member_stations
-        beams.append(b)
+    for key, member, member_lines_ in lines:
+        spec = underframe[key]
+        if spec.get("model", "beam") != "beam":
+            continue
+        b = np.concatenate([_pairs(line) for line in member_lines_])
+        beams.append(b)  # the eccentricities were checked by member_stations
         members.append(np.full(len(b), member))
-        offsets.append(np.tile([0.0, 0.0, -float(u[key]["eccentricity"])], (len(b), 1)))
-
-    def along(j):  # beams along x on ring point j
-        return np.column_stack([k * n_ring + j, (k + 1) * n_ring + j])
-
-    def across(stations):  # beams across the floor at the stations
-        at = np.searchsorted(x, np.asarray(stations) - tol)
-        j = np.arange(n_floor)
-        return (at[:, None] * n_ring + np.stack([j, j + 1], -1)[:, None]).transpose(
-            1, 0, 2).reshape(-1, 2)
-
-    if u.get("sole_bar") is not None:
-        add(np.concatenate([along(0), along(n_floor)]), SOLE_BAR, "sole_bar")
-    if len(bolster_x):
-        add(across(bolster_x), BOLSTER, "bolster")
-    if len(cross_x):
-        add(across(cross_x), CROSS_MEMBER, "cross_members")
-    if len(stringer_y):
-        j = np.searchsorted(floor_y, stringer_y - tol)
-        add(np.concatenate([along(i) for i in j]), STRINGER, "stringers")
+        offsets.append(np.tile([0.0, 0.0, -float(spec["eccentricity"])], (len(b), 1)))
     if not beams:
         return np.zeros((0, 2), np.intp), np.zeros(0, np.intp), np.zeros((0, 3))
     return (np.concatenate(beams).astype(np.intp), np.concatenate(members).astype(np.intp),
             np.concatenate(offsets))
+
+
+def plate_members(underframe, lines):
+    """The members modelled as plates (``model: plates``): (line, web height, member) rows.
+
+    Returns
+    -------
+    list of ((n,) int, float, int)
+        Each line of such a member, the member's ``web_height`` (m) and its index in
+        :data:`MEMBER_NAMES`.
+    """
+    return [(line, float(underframe[key]["web_height"]), member)
+            for key, member, member_lines_ in lines
+            if underframe[key].get("model", "beam") == "plates" for line in member_lines_]
+
+
+def web_plates(nodes, lines, heights, levels, tol):
+    """Vertical web plates hanging below lines of nodes, with a cap beam on each lower edge.
+
+    A web hangs straight down (-z) from its line of nodes to ``height`` below them, on the
+    depths ``levels``; webs that cross (a bolster and a sole bar) share the nodes of their
+    common vertical line, so they are welded there. The cap beams along each web's lower
+    edge carry its flange.
+
+    Parameters
+    ----------
+    nodes : (n_nodes, 3) float, m
+    lines : sequence of (n_i,) int
+        Node numbers along each web's upper edge.
+    heights : (n_lines,) float, m
+        Each web's height; every height must be one of ``levels``.
+    levels : (n_levels,) float, m
+        Increasing depths from 0: the rows of the webs' grid.
+    tol : float, m
+
+    Returns
+    -------
+    new_nodes : (n_new,) float, m
+        Numbered from ``len(nodes)`` on.
+    quads : (n_quads, 4) int
+    quad_line : (n_quads,) int
+        Index in ``lines`` of each web quad.
+    caps : (n_caps, 2) int
+    cap_line : (n_caps,) int
+    """
+    levels = np.asarray(levels, float)
+    bottom = [int(np.searchsorted(levels, hgt - tol)) for hgt in heights]
+    n_rows = len(levels)
+    keys = np.concatenate([np.asarray(line)[:, None] * n_rows + np.arange(1, b + 1)
+                           for line, b in zip(lines, bottom, strict=True)], axis=None)
+    unique, inverse = np.unique(keys, return_inverse=True)
+    top, row = np.divmod(unique, n_rows)
+    new_nodes = nodes[top] - levels[row][:, None] * np.array([0.0, 0.0, 1.0])
+    quads, quad_line, caps, cap_line, start = [], [], [], [], 0
+    for i, (line, b) in enumerate(zip(lines, bottom, strict=True)):
+        grid = np.empty((len(line), b + 1), np.intp)
+        grid[:, 0] = line
+        grid[:, 1:] = len(nodes) + inverse[start:start + len(line) * b].reshape(len(line), b)
+        start += len(line) * b
+        q = np.stack([grid[:-1, :-1], grid[1:, :-1], grid[1:, 1:], grid[:-1, 1:]], -1)
+        quads.append(q.reshape(-1, 4))
+        quad_line.append(np.full(len(quads[-1]), i))
+        caps.append(_pairs(grid[:, b]))
+        cap_line.append(np.full(len(line) - 1, i))
+    return (new_nodes, np.concatenate(quads), np.concatenate(quad_line), np.concatenate(caps),
+            np.concatenate(cap_line))
 
 
 def member_section(E, nu, rho, area, I_vertical, I_lateral, torsion, shear_area_vertical,
@@ -206,3 +306,26 @@ def box_member_section(E, nu, rho, depth, width, web_thickness, flange_thickness
         I_lateral=tf * b**3 / 6.0 + tw * d * b**2 / 2.0,
         torsion=4.0 * (b * d) ** 2 / (2.0 * b / tf + 2.0 * d / tw),
         shear_area_vertical=2.0 * d * tw, shear_area_lateral=2.0 * b * tf)
+
+
+def flange_cap_section(E, nu, rho, width, thickness):
+    r"""Section of a flat flange ``width`` x ``thickness`` (m) as a beam cap of a plate web.
+
+    Local z vertical (``v_ref`` = global z), the flange horizontal:
+
+    .. math::
+        A = b t,\quad I_v = \frac{b t^3}{12},\quad I_l = \frac{t b^3}{12},\quad
+        J = \frac{b t^3}{3}
+
+    (the thin strip's torsion constant), shear areas ``5/6 A``.
+
+    Returns
+    -------
+    BeamSection
+        Of :func:`member_section`.
+    """
+    b, t = width, thickness
+    return member_section(E, nu, rho, area=b * t, I_vertical=b * t**3 / 12.0,
+                          I_lateral=t * b**3 / 12.0, torsion=b * t**3 / 3.0,
+                          shear_area_vertical=5.0 / 6.0 * b * t,
+                          shear_area_lateral=5.0 / 6.0 * b * t)

@@ -12,6 +12,11 @@ Design targets of the built-in body, each against a published reference:
   near 33 Hz (You, Zhou, Sun, Gong and Chen, J. Tongji Univ., 2020), above the global modes;
 - the secondary seats on the bolsters and the device hangers on cross-members.
 
+The underframe as plates (``model: plates``: one web of twice a box web's thickness, the
+box's lower flange as a cap, the floor as the upper flange) is a second model of the same
+body: its global modes agree with the beam underframe's within 2 % (a consistency check
+between two models of ours, not a validation).
+
 Mesh convergence: at 0.5, 0.354 and 0.25 m (ratio 2^(1/2)) the global modes fall
 monotonically, with observed orders 2.2 (vertical bending), 2.1 (torsion) and 1.7
 (breathing) measured: the O(h^2) of the elements (tests/test_shell_quad.py), held down a
@@ -34,9 +39,15 @@ KINDS = ("1st vertical bending", "1st lateral bending", "1st torsion", "1st rack
 SIZES = (0.5, 0.5 / 2**0.5, 0.25)
 
 
-def global_modes(element_size):
+def global_modes(element_size, plates=False):
     config = builtin_config("wang2022_shell")
     shell = dataclasses.replace(config.carbody.shell, element_size=element_size)
+    if plates:
+        u = shell.underframe
+        shell = dataclasses.replace(shell, underframe=dataclasses.replace(u, **{
+            key: dataclasses.replace(getattr(u, key), model="plates",
+                                     web_thickness=2 * getattr(u, key).web_thickness)
+            for key in ("sole_bar", "bolster", "cross_members")}))
     config = dataclasses.replace(config, carbody=dataclasses.replace(config.carbody, shell=shell),
                                  analysis=dataclasses.replace(config.analysis, n_modes=20))
     result = modal_analysis(config)
@@ -80,6 +91,23 @@ def test_seats_sit_on_the_bolsters_and_hangers_on_cross_members(default_mesh):
     # the bolsters are at the bogie centres; every hanger's cross-member at its x
     for p in (*seats, *hangers):
         assert mesh.nodes[p.nodes[0], 0] == pytest.approx(p.position[0], abs=1e-9)
+
+
+def test_the_underframe_as_plates_agrees_with_the_beams(default_mesh):
+    result, found = global_modes(0.25, plates=True)
+    assert result.modes.n_rigid == 6
+    beams = default_mesh[1]
+    for kind in KINDS[:5]:  # measured -0.1 % (torsion) to -1.9 % (breathing)
+        assert found[kind] == pytest.approx(beams[kind], rel=0.02), kind
+    # the seats now sit on the bolsters' flanges, under the floor
+    mesh = result.model.mesh
+    config = builtin_config("wang2022_shell")
+    name = np.array(mesh.member_names)[mesh.beam_members]
+    flange = set(np.unique(mesh.beams[name == "bolster"]).tolist())
+    seats = [p for p in on_members(mesh, attachment_points(config))
+             if p.name.startswith("secondary_")]
+    assert all(p.nodes[0] in flange for p in seats)
+    assert all(mesh.nodes[p.nodes[0], 2] < -0.3 for p in seats)
 
 
 def test_global_modes_converge_under_mesh_refinement(default_mesh):

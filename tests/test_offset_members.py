@@ -14,7 +14,13 @@ linked to them (fem.shell.offset_beam_matrices). Two textbook checks:
    ``z_n = -A_b e / (A_p + A_b)``. With the beam on the nodes (no offset) the section is only
    ``E (I_p + I_b)``: 2.5 times softer here.
 
-Poisson's ratio is 0 in the composite check, so that the narrow strip's stiffness along its
+3. The same strip with the member as plates (fem.shell_underframe.web_plates): a web of shell
+   quads hanging ``d`` below the strip's centre line, its flange a beam cap on the web's
+   lower edge. The strip, web and flange bend as the transformed I section, now with the
+   web's shear: the reference is the Timoshenko closed form (fem.timoshenko_closed_forms)
+   with ``kappa G A = G d t_w``, the web carrying the shear.
+
+Poisson's ratio is 0 in the composite checks, so that the narrow strip's stiffness along its
 length is ``E t b`` with no plate/beam ambiguity; the shear stiffnesses are infinite because
 the closed forms are Euler-Bernoulli.
 """
@@ -31,7 +37,8 @@ from fem.properties import plate_section
 from fem.rigid_body import rigid_body_modes
 from fem.shell import offset_beam_matrices, shell_model
 from fem.shell_mesh import ShellMesh
-from fem.shell_underframe import box_member_section
+from fem.shell_underframe import box_member_section, flange_cap_section, web_plates
+from fem.timoshenko_closed_forms import timoshenko_frequencies
 
 E, RHO = 70.0e9, 2700.0
 
@@ -129,3 +136,36 @@ def test_without_the_offset_the_section_is_much_softer():
     assert nearest == pytest.approx(centred, rel=2e-3)
     composite = composite_strip(0.055)[1]
     assert (composite / centred) ** 2 > 2.5  # the stiffness ratio of the two sections
+
+
+def test_a_plate_web_and_flange_under_a_plate_bend_as_the_i_section():
+    length, b, t = 8.0, 0.4, 0.01  # the strip: the upper flange
+    d, t_w, b_c, t_c = 0.1, 0.004, 0.06, 0.006  # web depth and thickness, lower flange
+    nodes, quads = rectangle_quads(length, b, 40, 4)
+    centre = np.flatnonzero(np.isclose(nodes[:, 1], 0.5 * b))
+    centre = centre[np.argsort(nodes[centre, 0])]
+    web_nodes, web_quads, _, caps, _ = web_plates(nodes, [centre], [d], [0.0, 0.05, d], 1e-9)
+    assert len(web_nodes) == 2 * len(centre) and len(web_quads) == 2 * (len(centre) - 1)
+    mesh = ShellMesh(nodes=np.concatenate([nodes, web_nodes]),
+                     quads=np.concatenate([quads, web_quads]), triangles=np.zeros((0, 3)),
+                     quad_groups=np.repeat([0, 1], [len(quads), len(web_quads)]),
+                     triangle_groups=[], group_names=("floor", "web"), beams=caps,
+                     beam_groups=np.zeros(len(caps)))
+    cap = flange_cap_section(E, 0.0, RHO, b_c, t_c)
+    model = shell_model(mesh, {"floor": plate_section(E, 0.0, RHO, t),
+                               "web": plate_section(E, 0.0, RHO, t_w)},
+                        frame_section=cap, beam_orientation=[0.0, 0.0, 1.0])
+    R = rigid_body_modes(mesh.nodes, model.mass_properties()[1])
+    f = free_free_modes(model.K, model.M, R, n_modes=8).frequency_hz
+    # the transformed section about its neutral axis (z up, the strip at z = 0)
+    parts = [(b * t, 0.0, b * t**3 / 12), (d * t_w, -d / 2, t_w * d**3 / 12),
+             (b_c * t_c, -d, b_c * t_c**3 / 12)]
+    area = sum(a for a, _, _ in parts)
+    z_n = sum(a * z for a, z, _ in parts) / area
+    inertia = sum(i + a * (z - z_n) ** 2 for a, z, i in parts)
+    reference = timoshenko_frequencies(1, length, E * inertia, 0.5 * E * d * t_w, RHO * area,
+                                       RHO * inertia)[0] / (2 * np.pi)
+    nearest = f[np.argmin(np.abs(f - reference))]
+    # left out by the reference: the web's top half-thickness counted twice where it meets
+    # the strip, and the shear lag of the 0.4 m strip over 8 m; measured +2.0e-4
+    assert nearest == pytest.approx(reference, rel=2e-3)

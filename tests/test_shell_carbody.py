@@ -9,6 +9,7 @@ convexity of the section (every outward normal points away from the section cent
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
+from scipy.spatial import cKDTree
 
 from fem.shell_carbody import END, GROUP_NAMES, extruded_carbody, section_ring, wang2022_default
 from fem.shell_mesh import ShellMesh, boundary_edges, check_conforming, face_normals, mesh_area
@@ -314,6 +315,37 @@ def test_underframe_members_lie_under_the_floor_where_the_layout_puts_them():
             name == member), rtol=0, atol=1e-15)
     face_edges = {tuple(sorted(e)) for q in mesh.quads for e in zip(q, np.roll(q, -1), strict=True)}
     assert all(tuple(sorted(b)) in face_edges for b in mesh.beams)
+
+
+def test_plate_members_hang_their_webs_below_the_floor_and_weld_where_they_cross():
+    L, W, r = 6.0, 2.0, 0.3
+    underframe = {"sole_bar": {"model": "plates", "web_height": 0.3},
+                  "bolster": {"x": [1.0, 5.0], "model": "plates", "web_height": 0.4},
+                  "cross_members": {"pitch": 1.0, "first_x": 0.0, "eccentricity": 0.1}}
+    mesh = extruded_carbody(L, W, 2.0, corner_radius=r, element_size=0.2,
+                            underframe=underframe)
+    assert mesh.group_names[4:] == ("sole_bar", "bolster")
+    area = mesh_area(mesh)
+    half_floor = 0.5 * W - r
+    assert area["sole_bar"] == pytest.approx(2 * L * 0.3, rel=1e-12)  # two webs, full length
+    assert area["bolster"] == pytest.approx(2 * 2 * half_floor * 0.4, rel=1e-12)
+    # no two nodes coincide: the webs share the vertical line where a bolster meets a sole bar
+    assert len(cKDTree(mesh.nodes).query_pairs(1e-9)) == 0
+    corner = np.flatnonzero(np.all(np.isclose(mesh.nodes, [1.0, -half_floor, -0.15]), axis=1))
+    assert len(corner) == 1
+    groups = {mesh.group_names[g] for g in mesh.quad_groups[np.any(mesh.quads == corner, 1)]}
+    assert groups == {"sole_bar", "bolster"}
+    # the flanges are beam caps along each web's lower edge; the cross-members stay beams
+    name = np.array(mesh.member_names)[mesh.beam_members]
+    for member, depth in (("sole_bar", 0.3), ("bolster", 0.4)):
+        assert_allclose(mesh.nodes[mesh.beams[name == member], 2], -depth, atol=1e-12)
+        assert_allclose(mesh.beam_offsets[name == member], 0.0, atol=0)
+    assert_allclose(mesh.nodes[mesh.beams[name == "cross_member"], 2], 0.0, atol=0)
+    with pytest.raises(ValueError, match="web_height must be > 0 m"):
+        extruded_carbody(L, W, 2.0, underframe={"sole_bar": {"model": "plates"}})
+    with pytest.raises(ValueError, match="model must be one of beam, plates"):
+        extruded_carbody(L, W, 2.0, underframe={"sole_bar": {"model": "plate",
+                                                             "web_height": 0.1}})
 
 
 def test_ring_frames_lie_inside_the_skin_at_their_eccentricity():

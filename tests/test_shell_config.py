@@ -42,6 +42,12 @@ def test_one_thickness_sets_every_panel_and_a_mapping_sets_each():
         ({"windows": {"count": 3, "width": 1}}, r"carbody\.shell\.windows\.height: required key"),
         ({"element_size": 0}, r"carbody\.shell\.element_size: must be > 0"),
         ({"double_skin": {"core_depth": -1}}, r"double_skin\.core_depth: must be > 0"),
+        ({"underframe": {"sole_bar": {"model": "plate"}}},
+         r"underframe\.sole_bar\.model: must be one of 'beam', 'plates'"),
+        ({"underframe": {"sole_bar": {"model": "plates", "properties": {
+            "area": 1e-3, "I_vertical": 1e-6, "I_lateral": 1e-6, "J": 1e-6,
+            "shear_area_vertical": 1e-3, "shear_area_lateral": 1e-3}}}},
+         r"underframe\.sole_bar\.properties: is for model 'beam'"),
     ],
 )
 def test_bad_shell_keys_are_refused(shell, pattern):
@@ -57,6 +63,18 @@ def test_total_mass_below_the_structure_is_refused():
 def test_total_mass_sets_the_nonstructural_mass():
     model = build_model(parse_config(small(total_mass=2000.0)))
     assert model.mass_properties()[0] == pytest.approx(2000.0, rel=1e-12)
+
+
+def test_plate_members_keep_the_total_mass_on_the_panels():
+    # the webs weigh what their plates weigh; total_mass tops up the panels only
+    plates = {"model": "plates", "depth": 0.1, "width": 0.08, "web_thickness": 0.004,
+              "flange_thickness": 0.005}
+    config = parse_config(small(total_mass=2000.0, underframe={"sole_bar": plates}))
+    model = build_model(config)
+    assert model.mass_properties()[0] == pytest.approx(2000.0, rel=1e-12)
+    web = model.sections["sole_bar"]
+    assert float(web.mass_per_area) == pytest.approx(2700.0 * 0.004, rel=1e-15)
+    assert model.mesh.group_names[-1] == "sole_bar"
 
 
 def test_the_builtin_shell_body_weighs_29_t():

@@ -161,6 +161,13 @@ def check_carbody(config) -> None:
     for i, mass in enumerate(body.point_masses):
         if not 0.0 <= mass.x <= body.length:
             raise fail(f"carbody.point_masses[{i}].x", within, mass.x)
+    underframe = body.shell.underframe
+    for key in ("sole_bar", "bolster", "cross_members", "stringers"):
+        member = getattr(underframe, key, None)
+        if member is not None and member.model == "plates" and member.properties is not None:
+            raise fail(f"carbody.shell.underframe.{key}.properties",
+                       "is for model 'beam'; a 'plates' member takes depth, width, "
+                       "web_thickness and flange_thickness", "given")
     elements = body.beam.elements
     n_max = 6 * (elements + 1) - 6
     if config.analysis.n_modes > n_max:

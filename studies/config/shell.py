@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from fem.shell_underframe import MODELS as MEMBER_MODELS
+
 from .schema import Field, between, fail, nonnegative, one_of, positive
 
 __all__ = [
@@ -127,14 +129,20 @@ class SectionPropertiesConfig:
 
 @dataclass(frozen=True)
 class MemberConfig:
-    """An underframe member: an extruded box ``depth`` x ``width`` (m, mid-line sizes).
+    """An underframe member, as a beam (``model: beam``) or as plates (``model: plates``).
 
-    It hangs below the floor, its axis ``eccentricity`` m below the floor's mid-surface.
-    Without ``eccentricity`` the member hangs under the floor panel: half the panel's depth
-    (half the double-skin core plus a skin, or half the floor thickness) plus half the
-    member's depth. ``properties`` replaces the box's area, second moments, torsion constant
-    and shear areas (fem.shell_underframe.box_member_section); ``depth`` still sets the
-    default eccentricity.
+    A beam is an extruded box ``depth`` x ``width`` (m, mid-line sizes) hanging below the
+    floor, its axis ``eccentricity`` m below the floor's mid-surface. Without
+    ``eccentricity`` the member hangs under the floor panel: half the panel's depth (half the
+    double-skin core plus a skin, or half the floor thickness) plus half the member's depth.
+    ``properties`` replaces the box's area, second moments, torsion constant and shear areas
+    (fem.shell_underframe.box_member_section); ``depth`` still sets the default
+    eccentricity.
+
+    As plates the member is one web of ``web_thickness`` (shell quads) from the floor's
+    mid-surface down to the member's lower face (``eccentricity + depth / 2`` below it, so
+    the same as the beam's) and a flange ``width`` x ``flange_thickness`` along the web's
+    lower edge (fem.shell_underframe.flange_cap_section): with the floor, an open I section.
     """
 
     depth: float = 0.2
@@ -143,6 +151,7 @@ class MemberConfig:
     flange_thickness: float = 0.005
     eccentricity: float | None = None
     properties: SectionPropertiesConfig | None = None
+    model: str = "beam"                             # beam | plates
 
 
 @dataclass(frozen=True)
@@ -252,6 +261,7 @@ _MEMBER_FIELDS = (
     Field("flange_thickness", "float", positive),
     Field("eccentricity", "float", nonnegative, optional=True),
     Field("properties", SectionPropertiesConfig, optional=True),
+    Field("model", "str", one_of(MEMBER_MODELS)),
 )
 
 SHELL_SPECS = {

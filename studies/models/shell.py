@@ -15,7 +15,7 @@ import numpy as np
 
 from fem.description import MeshDescription, ShellDescription
 from fem.properties import ShellSection, box_frame_section, plate_section
-from fem.shell_underframe import box_member_section
+from fem.shell_underframe import box_member_section, flange_cap_section
 from fem.shell_underframe import member_section as fem_member_section
 
 from ..config.mesh_file import LENGTH_TOLERANCE, configured_mesh, mesh_extent
@@ -59,8 +59,13 @@ def panel_half_depth(shell, group):
 
 
 def member_section(shell, member):
-    """The BeamSection of an underframe member (studies.config.shell.MemberConfig)."""
+    """The BeamSection of an underframe member (studies.config.shell.MemberConfig).
+
+    A ``plates`` member's beams are its flange (fem.shell_underframe.flange_cap_section).
+    """
     m = shell.material
+    if member.model == "plates":
+        return flange_cap_section(m.E, m.nu, m.rho, member.width, member.flange_thickness)
     if member.properties is None:
         return box_member_section(m.E, m.nu, m.rho, member.depth, member.width,
                                   member.web_thickness, member.flange_thickness)
@@ -88,16 +93,22 @@ def underframe_spec(shell):
     spec : dict or None
     sections : dict of str to fem.properties.BeamSection
         By member name (fem.shell_underframe.MEMBER_NAMES).
+    webs : dict of str to fem.properties.ShellSection
+        The web of each ``plates`` member, by member name (its face group).
     """
     u = shell.underframe
     if u is None:
-        return None, {}
-    spec, sections = {}, {}
+        return None, {}, {}
+    spec, sections, webs = {}, {}, {}
+    m = shell.material
     for key, name in UNDERFRAME_MEMBERS.items():
         member = getattr(u, key)
         if member is None:
             continue
-        entry = {"eccentricity": member_eccentricity(shell, member)}
+        entry = {"eccentricity": member_eccentricity(shell, member), "model": member.model}
+        if member.model == "plates":
+            entry["web_height"] = entry.pop("eccentricity") + 0.5 * member.depth
+            webs[name] = plate_section(m.E, m.nu, m.rho, member.web_thickness)
         if key == "bolster":
             entry["x"] = list(member.x or ())
         elif key == "cross_members":
@@ -106,7 +117,7 @@ def underframe_spec(shell):
             entry["y"] = list(member.y)
         spec[key] = entry
         sections[name] = member_section(shell, member)
-    return spec, sections
+    return spec, sections, webs
 
 
 def shell_sections(shell, nonstructural_mass_per_area=None):
@@ -149,10 +160,10 @@ def shell_description(config):
         eccentricity = f.eccentricity if f.eccentricity is not None else (
             panel_half_depth(shell, "side") + 0.5 * f.depth)
         frames = {"spacing": f.spacing, "first_x": f.first_x, "eccentricity": eccentricity}
-    underframe, member_sections = underframe_spec(shell)
+    underframe, member_sections, webs = underframe_spec(shell)
     return ShellDescription(
         length=body.length, width=shell.width, height=shell.height,
-        sections=shell_sections(shell), corner_radius=shell.corner_radius,
+        sections={**shell_sections(shell), **webs}, corner_radius=shell.corner_radius,
         element_size=shell.element_size, end_walls=shell.end_walls,
         windows=_openings(shell.windows), doors=_openings(shell.doors),
         frames=frames, frame_section=frame, underframe=underframe,
