@@ -38,6 +38,7 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 DEFAULT_SHIFT = -((2.0 * np.pi * 1.0) ** 2)  # (rad/s)^2: -(2 pi x 1 Hz)^2
+ZERO_FREQUENCY_HZ = 1e-3  # an elastic mode below this is a mechanism (a carbody's first: > 1 Hz)
 
 
 @dataclass(frozen=True)
@@ -77,6 +78,11 @@ class Modes:
     def n_rigid(self):
         """Number of rigid-body modes (6)."""
         return self.rigid_body_shapes.shape[1]
+
+    @property
+    def n_mechanisms(self):
+        """Elastic modes below :data:`ZERO_FREQUENCY_HZ`: zero-energy motions besides the six."""
+        return int(np.count_nonzero(self.frequency_hz < ZERO_FREQUENCY_HZ))
 
 
 def mass_orthonormalise(V, M):

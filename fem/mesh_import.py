@@ -102,6 +102,9 @@ def _read_trimesh(path):
 
     try:
         mesh = trimesh.load(str(path), process=False, force="mesh")
+    except ModuleNotFoundError as error:  # an optional module of trimesh for this file type
+        raise ValueError(f"{path}: reading it needs the module {error.name!r}, which trimesh "
+                         f"does not install: pip install {error.name}") from None
     except Exception as error:  # trimesh raises many types for unreadable files
         raise ValueError(f"{path}: cannot read the mesh ({type(error).__name__}: {error})") \
             from None

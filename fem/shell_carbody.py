@@ -57,7 +57,8 @@ from .shell_underframe import (
     web_plates,
 )
 
-__all__ = ["GROUP_NAMES", "extruded_carbody", "section_ring", "wang2022_default"]
+__all__ = ["GROUP_NAMES", "MAX_STATIONS", "check_layout", "extruded_carbody", "section_ring",
+           "wang2022_default"]
 
 GROUP_NAMES = ("floor", "side", "roof", "end")
 FLOOR, SIDE, ROOF, END = range(4)
@@ -131,7 +132,7 @@ def section_ring(width, height, corner_radius=0.0, element_size=0.25):
     """
     r, tol = corner_radius, 1e-9 * max(width, height)
     if not 0.0 <= r <= 0.5 * min(width, height) + tol:
-        raise ValueError(f"corner_radius must be in [0, {0.5 * min(width, height)}] m, got {r}")
+        raise ValueError(f"corner_radius: must be in [0, {0.5 * min(width, height)}] m, got {r}")
     r = min(r, 0.5 * min(width, height))
     wall_z = _grid([r, height - r], element_size, tol)
     points, groups, _, _, _ = _ring(width, height, r, element_size, wall_z)
@@ -171,6 +172,9 @@ def _openings(spec, what, length, height, r, tol):
         if x0.min() < -tol or x1.max() > length + tol:
             raise ValueError(f"{what}: openings from x = {x0.min():.4g} to {x1.max():.4g} m "
                              f"leave the body (0 to {length:.4g} m)")
+        if sill + tall > height - r + tol:
+            raise ValueError(f"{what}: the top at z = {sill + tall:.4g} m is above the flat side "
+                             f"wall (it ends at height - corner_radius = {height - r:.4g} m)")
         z0, z1 = max(sill, r), min(sill + tall, height - r)
         if z1 <= z0 + tol:
             raise ValueError(f"{what}: z = {sill:.4g} to {sill + tall:.4g} m misses the flat "
@@ -208,7 +212,80 @@ def _frame_stations(spec, length, tol):
     return np.arange(float(first), length + tol, spacing)
 
 
-# --- end wall -------------------------------------------------------------------------------
+# --- the layout, checked before anything is meshed ---------------------------------------
+
+MAX_STATIONS = 10_000  # frames or cross-members along the body: 2.5 mm apart on a 25 m body
+MAX_GRID = 1e6  # elements along the body or around its section: 25 um on a 25 m body
+
+
+def _layout(length, width, height, corner_radius, element_size, windows, doors, frames,
+            underframe):
+    """Checked sizes, openings and stations of :func:`extruded_carbody` (no mesh)."""
+    values = (length, width, height, element_size)
+    if not all(np.isfinite(v) and v > 0 for v in values):
+        raise ValueError("length, width, height and element_size must be > 0, got "
+                         f"{length}, {width}, {height}, {element_size}")
+    r, h = float(corner_radius), float(element_size)
+    tol = 1e-9 * max(length, width, height)
+    if not 0.0 <= r <= 0.5 * min(width, height) + tol:
+        raise ValueError(f"corner_radius: must be in [0, {0.5 * min(width, height):g}] m (half "
+                         f"the smaller of width and height), got {r}")
+    r = min(r, 0.5 * min(width, height))
+    for key, spec, pitch in (("frames", frames, "spacing"),
+                             ("underframe.cross_members", (underframe or {}).get(
+                                 "cross_members"), "pitch")):
+        step = (spec or {}).get(pitch)
+        if isinstance(step, int | float) and step > 0 and length / step > MAX_STATIONS:
+            raise ValueError(f"{key}: {pitch} {step:g} m puts {length / step:.3g} stations on "
+                             f"the {length:g} m body; at most {MAX_STATIONS}")
+    openings = np.concatenate([_openings(windows, "windows", length, height, r, tol),
+                               _openings(doors, "doors", length, height, r, tol)])
+    _check_overlaps(openings, tol)
+    stations = _frame_stations(frames, length, tol)
+    bolster_x, cross_x, stringer_y = member_stations(underframe, length, width, r, tol)
+    return r, h, tol, openings, stations, bolster_x, cross_x, stringer_y
+
+
+def check_layout(length, width, height, corner_radius=0.0, element_size=0.25, end_walls=False,
+                 windows=None, doors=None, frames=None, underframe=None):
+    """Check what :func:`extruded_carbody` would build, and estimate its size, without meshing.
+
+    Parameters
+    ----------
+    Those of :func:`extruded_carbody`.
+
+    Returns
+    -------
+    int
+        The number of nodes, estimated from the grids' lengths (within a few per cent of the
+        mesh's for bodies with openings; exact for a plain tube without end walls).
+
+    Raises
+    ------
+    ValueError
+        What :func:`extruded_carbody` would refuse: sizes, a corner radius above half the
+        section, openings that leave the body or the flat side wall or overlap, frames or
+        members off the body or too many of them, more than :data:`MAX_GRID` elements along
+        the body or around its section.
+    """
+    r, h, tol, openings, stations, bolster_x, cross_x, stringer_y = _layout(
+        length, width, height, corner_radius, element_size, windows, doors, frames, underframe)
+    perimeter = 2.0 * (width + height)
+    if max(length, perimeter) / h > MAX_GRID:
+        raise ValueError(f"element_size: {h:g} m puts {max(length, perimeter) / h:.3g} elements "
+                         f"along the body or around its section; at most {MAX_GRID:g}")
+    n_x = len(_grid(np.concatenate([[0.0, length], openings[:, 1], openings[:, 2], stations,
+                                    bolster_x, cross_x]), h, tol))
+    wall_z = _grid(np.concatenate([[r, height - r], openings[:, 3], openings[:, 4]]), h, tol)
+    n_ring = len(_ring(width, height, r, h, wall_z, stringer_y)[0])
+    walls = 2.0 * (width / h + 1) * (height / h + 1) if end_walls else 0.0
+    lines = {"sole_bar": 2 * n_x, "bolster": len(bolster_x) * width / h,
+             "cross_members": len(cross_x) * width / h, "stringers": len(stringer_y) * n_x}
+    webs = sum(np.ceil(spec.get("web_height", 0.0) / h) * lines[key]
+               for key, spec in (underframe or {}).items()
+               if isinstance(spec, dict) and spec.get("model") == "plates")
+    return int(n_x * n_ring + walls + webs)
+
 
 # --- the generator --------------------------------------------------------------------------
 
@@ -252,19 +329,8 @@ def extruded_carbody(length, width, height, corner_radius=0.0, element_size=0.25
         such member kind (its web; named as in fem.shell_underframe.MEMBER_NAMES); see the
         module docstring for the numbering.
     """
-    if min(length, width, height, element_size) <= 0:
-        raise ValueError("length, width, height and element_size must be > 0, got "
-                         f"{length}, {width}, {height}, {element_size}")
-    r, h = float(corner_radius), float(element_size)
-    tol = 1e-9 * max(length, width, height)
-    if not 0.0 <= r <= 0.5 * min(width, height) + tol:
-        raise ValueError(f"corner_radius must be in [0, {0.5 * min(width, height)}] m, got {r}")
-    r = min(r, 0.5 * min(width, height))
-    openings = np.concatenate([_openings(windows, "windows", length, height, r, tol),
-                               _openings(doors, "doors", length, height, r, tol)])
-    _check_overlaps(openings, tol)
-    stations = _frame_stations(frames, length, tol)
-    bolster_x, cross_x, stringer_y = member_stations(underframe, length, width, r, tol)
+    r, h, tol, openings, stations, bolster_x, cross_x, stringer_y = _layout(
+        length, width, height, corner_radius, element_size, windows, doors, frames, underframe)
     x = _grid(np.concatenate([[0.0, length], openings[:, 1], openings[:, 2], stations,
                               bolster_x, cross_x]), h, tol)
     wall_z = _grid(np.concatenate([[r, height - r], openings[:, 3], openings[:, 4]]), h, tol)

@@ -29,6 +29,8 @@ __all__ = [
     "split_quads",
     "boundary_edges",
     "check_conforming",
+    "check_mesh_quality",
+    "connected_parts",
     "face_areas",
     "face_normals",
     "merge_coincident",
@@ -245,6 +247,125 @@ def check_conforming(mesh, check_orientation=True, tolerance=1e-9):
             i = np.flatnonzero(inside)[0]
             raise ValueError(f"node {node[i]} lies inside boundary edge "
                              f"{boundary[edge[i]].tolist()}: a T-junction (crack)")
+
+
+MAX_ASPECT_RATIO = 1.0e3  # longest edge over the shortest height of a face: a needle or sliver
+MAX_WARP = 0.1  # a quad's corner height above its mean plane over its mean edge length
+MIN_CORNER_RATIO = 1e-3  # a quad's smallest corner Jacobian over its largest: 179.94 degrees
+
+
+def _quality_arrays(mesh):
+    """Per face (quads, then triangles): area, aspect ratio, convexity and warp."""
+    p = mesh.nodes
+    out = {}
+    for name, faces in (("quads", mesh.quads), ("triangles", mesh.triangles)):
+        c = p[faces]  # (n, k, 3)
+        edges = np.roll(c, -1, axis=1) - c
+        length = np.linalg.norm(edges, axis=2)
+        if faces.shape[1] == 4:
+            normal = np.cross(c[:, 2] - c[:, 0], c[:, 3] - c[:, 1])
+        else:
+            normal = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
+        area = 0.5 * np.linalg.norm(normal, axis=1)
+        unit = normal / np.maximum(2.0 * area, np.finfo(float).tiny)[:, None]
+        # convex: every corner turns the same way about the face normal
+        turn = np.einsum("nkj,nj->nk", np.cross(edges, np.roll(edges, -1, axis=1)), unit)
+        convex = np.all(turn > 0, axis=1)
+        corner = turn.min(axis=1) / np.maximum(turn.max(axis=1), np.finfo(float).tiny)
+        longest = length.max(axis=1)
+        aspect = np.divide(longest**2, area, out=np.full_like(area, np.inf), where=area > 0)
+        if faces.shape[1] == 4:
+            centre = c.mean(axis=1)
+            warp = np.abs(np.einsum("nkj,nj->nk", c - centre[:, None], unit)).max(axis=1)
+            warp = warp / np.maximum(length.mean(axis=1), np.finfo(float).tiny)
+        else:
+            warp = np.zeros(len(faces))
+        out[name] = area, aspect, convex, warp, corner
+    return out
+
+
+def check_mesh_quality(mesh, name="mesh"):
+    """Raise ValueError unless the mesh's faces can be shell elements; the worst are named.
+
+    Refused: coordinates that are not finite; a face that repeats a node; a face of zero
+    area; a quad that is not convex (a bow tie, or a re-entrant corner); a face whose aspect
+    ratio (longest edge squared over the area: 1 for a square, 2.31 for an equilateral
+    triangle) exceeds
+    :data:`MAX_ASPECT_RATIO`; a quad with a corner of nearly 180 degrees (its smallest corner
+    Jacobian, the cross product of the two edges there, below :data:`MIN_CORNER_RATIO` of
+    its largest); a quad warped by more than :data:`MAX_WARP` of its size. Each
+    message names up to five faces, the worst first (zero-based numbers, quads and triangles
+    counted separately as in :class:`ShellMesh`).
+
+    Parameters
+    ----------
+    mesh : ShellMesh
+    name : str
+        The file, for the messages.
+    """
+    used = np.unique(np.concatenate([mesh.quads.ravel(), mesh.triangles.ravel(),
+                                     mesh.beams.ravel()]))
+    bad = used[~np.all(np.isfinite(mesh.nodes[used]), axis=1)]
+    if bad.size:
+        raise ValueError(f"{name}: node(s) {bad[:5].tolist()} have coordinates that are not "
+                         f"finite: {mesh.nodes[bad[0]].tolist()}")
+    size = max(float(np.linalg.norm(np.ptp(mesh.nodes[used], axis=0))), np.finfo(float).tiny)
+
+    def worst(mask, score):
+        index = np.flatnonzero(mask)
+        return index[np.argsort(-score[index])][:5].tolist()
+
+    for kind, faces in (("quads", mesh.quads), ("triangles", mesh.triangles)):
+        s = np.sort(faces, axis=1)
+        repeat = np.any(np.diff(s, axis=1) == 0, axis=1)
+        if np.any(repeat):
+            raise ValueError(f"{name}: {kind} {np.flatnonzero(repeat)[:5].tolist()} repeat a "
+                             "node (degenerate)")
+    quality = _quality_arrays(mesh)
+    for kind, (area, aspect, convex, warp, corner) in quality.items():
+        zero = area <= 1e-14 * size**2
+        if np.any(zero):
+            raise ValueError(f"{name}: {kind} {np.flatnonzero(zero)[:5].tolist()} have zero "
+                             "area (degenerate, or a bow tie)")
+        if kind == "quads" and not np.all(convex):
+            raise ValueError(f"{name}: quads {worst(~convex, -area)} are not convex (a bow tie "
+                             "or a re-entrant corner); split them into triangles or fix the "
+                             "node order")
+        flat = convex & (corner < MIN_CORNER_RATIO)
+        if kind == "quads" and np.any(flat):
+            raise ValueError(f"{name}: quads {worst(flat, -corner)} have a corner of nearly 180 "
+                             f"degrees (corner Jacobian ratio down to {corner.min():.3g}, allowed "
+                             f"{MIN_CORNER_RATIO:g}); make them triangles")
+        needle = aspect > MAX_ASPECT_RATIO
+        if np.any(needle):
+            raise ValueError(f"{name}: {kind} {worst(needle, aspect)} have aspect ratios up to "
+                             f"{aspect.max():.3g} (allowed {MAX_ASPECT_RATIO:g}): slivers")
+        warped = warp > MAX_WARP
+        if np.any(warped):
+            raise ValueError(f"{name}: quads {worst(warped, warp)} are warped by up to "
+                             f"{warp.max():.3g} of their size (allowed {MAX_WARP:g}); split them "
+                             "into triangles")
+
+
+def connected_parts(mesh):
+    """Number of the mesh's parts (faces and beams connected through shared nodes) and sizes.
+
+    Returns
+    -------
+    n_parts : int
+    elements : (n_parts,) int
+        Elements (faces and beams) of each part, largest first.
+    """
+    elements = [mesh.quads, mesh.triangles, mesh.beams]
+    rows = np.concatenate([np.repeat(np.arange(sum(len(e) for e in elements[:i]),
+                                               sum(len(e) for e in elements[:i + 1])),
+                                     e.shape[1]) for i, e in enumerate(elements)])
+    cols = np.concatenate([e.ravel() for e in elements])
+    n_el, n = sum(map(len, elements)), len(mesh.nodes)
+    graph = coo_array((np.ones(len(rows)), (rows, n_el + cols)), shape=(n_el + n, n_el + n))
+    _, labels = connected_components(graph, directed=False)
+    counts = np.bincount(np.unique(labels[:n_el], return_inverse=True)[1])
+    return len(counts), np.sort(counts)[::-1]
 
 
 def merge_coincident(points, tolerance):

@@ -15,19 +15,28 @@ After the reduction the steps that do not need each other run side by side, one 
 core (studies.analyses.executor): the mode-count and the mesh convergence from the start, each
 variant's ride as soon as its design exists. Every such step runs with one BLAS thread, so its
 numbers are the same bits on one core (where the steps run in this process, in turn) or many.
+
+The report folder is held for the whole run (studies.files.folder_lock): a second run into the
+same folder is refused at once, exit status 2. Ctrl-C and SIGTERM stop the worker processes
+and exit with 130 and 143, one line on stderr; a full disk or a folder that cannot be written
+is one line naming it, exit status 2.
 """
 
+import contextlib
 import dataclasses
 import logging
 import os
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from .analyses.convergence import convergence_study, mesh_convergence
 from .analyses.device_variants import DEVICES, device_ride
-from .analyses.executor import executor
+from .analyses.executor import Terminated, executor, stop_on_sigterm
 from .config import ConfigError, builtin_config, config_to_dict, load_config
+from .errors import UserError
+from .files import folder_lock, make_folder, os_reason
 from .models.modes import modal_analysis, modes_summary
 from .models.reduced_body import reduce_config, solve_config, with_fe_carbody
 
@@ -201,15 +210,33 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True, designs="tuned", work
     Returns
     -------
     RunResult
+
+    Raises
+    ------
+    UserError
+        The folder cannot be created or written (full disk, no permission), or another run
+        is writing it.
     """
+    out = Path(out_dir)
+    make_folder(out, f"--out {out}: cannot create the report folder")
+    with folder_lock(out, f"--out {out}", "carbody run",
+                     "wait for it to end or choose another --out"):
+        return _run_into(config, out, devices, mesh, designs, workers)
+
+
+@contextlib.contextmanager
+def _writing_report(out):
+    """An OSError while the report is written is a one-line UserError naming the folder."""
+    try:
+        yield
+    except OSError as e:
+        raise UserError(f"--out {out}: cannot write the report folder ({os_reason(e)})") from e
+
+
+def _run_into(config, out, devices, mesh, designs, workers):
+    """:func:`run_study` in the folder ``out``, created and locked."""
     from .report.run_report import write_report
 
-    out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise ConfigError(f"--out {out}: cannot create the report folder "
-                          f"({e.strerror or e})") from e
     if not config.vehicle.devices:
         devices = [d for d in devices if d not in ("PT", "PIB", "SAT", "SAIB")]
         devices = ["configured", *(d for d in devices if d != "configured")]
@@ -254,7 +281,7 @@ def run_study(config, out_dir, devices=DEVICES, mesh=True, designs="tuned", work
     results = RunResult(config=config, out=out, analysis=analysis,
                         modes=modes, comparison=comparison, reduced=body,
                         designs=made, devices=rides, convergence=convergence, seconds={})
-    with steps("report"):
+    with steps("report"), _writing_report(out):
         results.seconds.update(steps.seconds, total=time.perf_counter() - start)
         files = write_report(results, out, config_to_dict(config))
     results.seconds["total"] = time.perf_counter() - start
@@ -266,5 +293,13 @@ def run_command(args):
     from .report.run_report import summary_lines
 
     config = load_config(args.config) if args.config else builtin_config(DEFAULT_RUN_CONFIG)
-    results = run_study(config, args.out, designs=args.designs)
+    try:
+        with stop_on_sigterm():
+            results = run_study(config, args.out, designs=args.designs)
+    except (KeyboardInterrupt, Terminated) as e:
+        how, status = (("terminated (SIGTERM)", 143) if isinstance(e, Terminated)
+                       else ("interrupted", 130))
+        print(f"carbody run {how}: the report in {args.out} is incomplete or from an earlier "
+              "run; run the command again", file=sys.stderr, flush=True)
+        raise SystemExit(status) from None
     print("\n".join(summary_lines(results)))

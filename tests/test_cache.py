@@ -7,7 +7,6 @@ import studies.models.cache as cache
 from studies.analyses.device_variants import device_ride
 from studies.config import parse_config
 from studies.models.cache import cached_modal_analysis, cached_reduced_body, modes_key, reduced_key
-from studies.models.modes import modal_analysis
 from studies.models.reduced_body import reduce_config
 
 BEAM = {
@@ -34,17 +33,6 @@ def edited(path, value, data=BEAM):
     return parse_config(data)
 
 
-@pytest.fixture
-def solves(monkeypatch):
-    """Counts the FE modal analyses the cache runs (its misses)."""
-    calls = []
-
-    def counting(config):
-        calls.append(config.analysis.n_modes)
-        return modal_analysis(config)
-
-    monkeypatch.setattr(cache, "modal_analysis", counting)
-    return calls
 
 
 def test_hit_returns_the_solved_modes_exactly(tmp_path, solves):

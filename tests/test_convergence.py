@@ -134,7 +134,7 @@ def test_cli_writes_json_markdown_and_plot(tmp_path, capsys):
 
 def test_cli_refuses_a_bad_tolerance(capsys):
     assert main(["convergence", "--tolerance", "2", "--no-mesh"]) == 2
-    assert "tolerance: must be between 0 and 1, got 2" in capsys.readouterr().err
+    assert "--tolerance: must be a number between 0 and 1, got '2'" in capsys.readouterr().err
 
 
 def test_shell_mesh_study_refines_from_the_configured_size():

@@ -103,7 +103,7 @@ def test_a_reduced_file_of_another_length_is_refused(tmp_path):
     write_reduced(tmp_path / "red", body)
     data = {**BEAM, "carbody": {**BEAM["carbody"], "length": 20.0,
                                 "reduction": {"file": str(tmp_path / "red.yaml")}}}
-    with pytest.raises(ConfigError, match="the reduced body is 24.5 m long, carbody.length is 20"):
+    with pytest.raises(ConfigError, match="reduced body is 24.5 m long, carbody.length is 20 m"):
         build_vehicle(parse_config(data))
 
 

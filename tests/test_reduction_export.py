@@ -3,7 +3,14 @@
 import numpy as np
 import pytest
 
-from reduction.export import SCHEMA, ReducedBody, ReducedFileError, read_reduced, write_reduced
+from reduction.export import (
+    SCHEMA,
+    ReducedBody,
+    ReducedFileError,
+    manifest_digest,
+    read_reduced,
+    write_reduced,
+)
 
 
 def body(with_nodes=False):
@@ -12,10 +19,12 @@ def body(with_nodes=False):
     return ReducedBody(
         frequency_hz=np.array([8.5, 14.1, 19.8, 23.4]), damping_ratio=np.full(n, 0.02),
         modal_mass=np.ones(n), point_names=("a", "b", "c"),
-        point_positions=rng.standard_normal((p, 3)), point_shapes=rng.standard_normal((p, 6, n)),
+        point_positions=np.array([[0.0, 1.5, 0.0], [12.25, 0.0, 0.0], [24.5, -1.5, 3.5]]),
+        point_shapes=rng.standard_normal((p, 6, n)),
         mass=26000.0, centre_of_mass=np.array([12.25, 0.0, 0.0]), inertia=np.eye(3) * 1e6,
         source={"model": "beam", "config_sha256": "0" * 64},
-        nodes=rng.standard_normal((5, 3)) if with_nodes else None,
+        nodes=np.array([[0.0, -1.5, 0.0], [24.5, -1.5, 0.0], [24.5, 1.5, 0.0],
+                        [0.0, 1.5, 3.5], [12.0, 0.0, 3.5]]) if with_nodes else None,
         node_shapes=rng.standard_normal((5, 6, n)) if with_nodes else None,
         labels=("1st vertical bending", "1st lateral bending", "1st torsion", "residual 1"),
         triangles=np.array([[0, 1, 2], [2, 3, 4]]) if with_nodes else None,
@@ -76,7 +85,18 @@ def test_a_label_count_that_does_not_match_the_modes_is_refused(tmp_path):
     data = yaml.safe_load(manifest.read_text())
     data["labels"] = data["labels"][:2]
     manifest.write_text(yaml.safe_dump(data))
+    with pytest.raises(ReducedFileError, match="manifest_sha256 does not match"):
+        read_reduced(manifest)
+    data["manifest_sha256"] = manifest_digest(data)  # resealed: the count is still wrong
+    manifest.write_text(yaml.safe_dump(data))
     with pytest.raises(ReducedFileError, match="2 labels for 4 modes"):
+        read_reduced(manifest)
+
+
+def test_a_file_of_the_previous_schema_is_named_as_such(tmp_path):
+    _, manifest = write_reduced(tmp_path / "body", body())
+    manifest.write_text(manifest.read_text().replace(SCHEMA, "carbody.reduced/1"))
+    with pytest.raises(ReducedFileError, match="older carbody: reduce the body again"):
         read_reduced(manifest)
 
 

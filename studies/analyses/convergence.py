@@ -31,7 +31,7 @@ from coupling.vehicle import vehicle_matrices
 from reduction.reduce import reduce_body, residual_basis
 
 from ..config import ConfigError, source_label
-from ..models.modes import modal_analysis
+from ..models.modes import modal_analysis, require_no_mechanism
 from ..models.reduced_body import (
     attachment_points,
     damping_function,
@@ -200,6 +200,7 @@ def convergence_study(config, tolerance=0.01, mesh=True, analysis=None, progress
     if analysis is None or len(analysis.modes.omega) < n_max:
         analysis = modal_analysis(solve_config(config))
     modes = analysis.modes
+    require_no_mechanism(modes)
     n_max = min(n_max, len(modes.omega))
     points = attachment_points(config)
     damping = damping_function(config)

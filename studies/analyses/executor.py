@@ -16,6 +16,14 @@ a time, when their result is asked for. ``dask`` connects a :class:`distributed.
 ``scheduler`` (``tcp://host:8786``), or starts a ``LocalCluster`` of ``workers`` processes on
 127.0.0.1 when no scheduler is given; Dask is imported only then.
 
+Local workers end with the process that started them. Each holds the read end of a pipe
+whose only write end is in the parent: when the parent dies, even by ``kill -9``, the pipe
+closes and a thread in every worker ends the worker at once (on Linux each worker also asks
+the kernel for SIGKILL when the forkserver that forked it dies). The forkserver and
+multiprocessing's resource tracker end by themselves once the parent and the workers are
+gone, so nothing is left holding the caller's terminal or pipes. :func:`stop_on_sigterm`
+makes SIGTERM stop a pool as Ctrl-C does.
+
 ``fn`` and its arguments must be picklable: module-level functions, not lambdas. Tasks run
 with whatever BLAS threads their process has; callers that need bit-identical results across
 executors limit them (studies.analyses.sweep runs each point with one BLAS thread).
@@ -24,17 +32,50 @@ executors limit them (studies.analyses.sweep runs each point with one BLAS threa
 import builtins
 import concurrent.futures
 import contextlib
+import ctypes
 import logging
 import multiprocessing
+import os
 import signal
+import sys
+import threading
 
 from ..errors import ConfigError
 
-__all__ = ["EXECUTORS", "executor"]
+__all__ = ["EXECUTORS", "Terminated", "executor", "stop_on_sigterm"]
 
 EXECUTORS = ("local", "dask")
 DASK_HINT = "pip install 'carbody[dask]'"
+PR_SET_PDEATHSIG = 1  # linux/prctl.h
+ORPHANED_EXIT = 70  # the status of a worker that ended because its parent died
 log = logging.getLogger(__name__)
+
+
+class Terminated(BaseException):  # noqa: N818 - named like KeyboardInterrupt, its sibling
+    """SIGTERM arrived while :func:`stop_on_sigterm` was active (a BaseException, as Ctrl-C)."""
+
+
+@contextlib.contextmanager
+def stop_on_sigterm():
+    """Within the block, SIGTERM raises :class:`Terminated` in the main thread.
+
+    So ``kill PID`` unwinds like Ctrl-C: an open :func:`executor` terminates its workers and
+    the command reports in one line. A second SIGTERM kills at once (the default action).
+    Outside the main thread the block changes nothing (signals are the main thread's).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def terminated(signum, frame):
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        raise Terminated(signum)
+
+    previous = signal.signal(signal.SIGTERM, terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 class _InlineFuture:
@@ -75,9 +116,45 @@ class _Inline:
         return obj
 
 
-def _ignore_sigint():
-    """Pool workers leave Ctrl-C to the parent, which cancels and stops them."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+def _start_worker(parent_alive, parent_pid):
+    """Initializer of a pool worker: Ctrl-C is left to the parent; the worker dies with it.
+
+    Parameters
+    ----------
+    parent_alive : multiprocessing.connection.Connection
+        The read end of a pipe whose write end only the parent holds.
+    parent_pid : int
+        The process that started the pool.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent cancels and stops the workers
+    if os.getppid() != parent_pid:  # forked by the forkserver, not by a thread of the parent
+        _kill_with_forkserver()
+    threading.Thread(target=_exit_when_closed, args=(parent_alive,), daemon=True,
+                     name="carbody-parent-watch").start()
+
+
+def _kill_with_forkserver():
+    """On Linux, ask for SIGKILL when the parent (the single-threaded forkserver) dies."""
+    if not sys.platform.startswith("linux"):
+        return
+    forkserver = os.getppid()
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    except (OSError, AttributeError):
+        return  # no prctl: the pipe watch alone ends the worker
+    if os.getppid() != forkserver:  # it died before the request took effect
+        os._exit(ORPHANED_EXIT)
+
+
+def _exit_when_closed(parent_alive):
+    """Block on the parent's pipe; it closes (EOF) only when the parent is gone."""
+    try:
+        while True:
+            parent_alive.recv_bytes()
+    except (EOFError, OSError):
+        pass
+    os._exit(ORPHANED_EXIT)
 
 
 class _Pool:
@@ -88,8 +165,12 @@ class _Pool:
         method = "forkserver" if "forkserver" in methods else "spawn"
         self.workers = workers
         self.description = f"local ({workers} processes)"
+        context = multiprocessing.get_context(method)
+        # the workers hold the read end; the write end stays here: it closes when we die
+        self.watched_end, self.alive_end = context.Pipe(duplex=False)
         self.pool = concurrent.futures.ProcessPoolExecutor(
-            workers, mp_context=multiprocessing.get_context(method), initializer=_ignore_sigint)
+            workers, mp_context=context, initializer=_start_worker,
+            initargs=(self.watched_end, os.getpid()))
 
     def submit(self, fn, *args):
         return self.pool.submit(fn, *args)
@@ -106,15 +187,19 @@ class _Pool:
         return obj
 
     def close(self, failed):
-        if not failed:
-            self.pool.shutdown(wait=True)
-            return
-        # an interrupted run must not wait for the running tasks: stop the workers (the
-        # pool forgets its processes on shutdown, so they are taken first)
-        processes = list((getattr(self.pool, "_processes", None) or {}).values())
-        self.pool.shutdown(wait=False, cancel_futures=True)
-        for process in processes:
-            process.terminate()
+        try:
+            if not failed:
+                self.pool.shutdown(wait=True)
+                return
+            # an interrupted run must not wait for the running tasks: stop the workers (the
+            # pool forgets its processes on shutdown, so they are taken first)
+            processes = list((getattr(self.pool, "_processes", None) or {}).values())
+            self.pool.shutdown(wait=False, cancel_futures=True)
+            for process in processes:
+                process.terminate()
+        finally:
+            self.alive_end.close()  # any worker still there sees EOF and ends
+            self.watched_end.close()
 
 
 class _Dask:

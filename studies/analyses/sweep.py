@@ -15,12 +15,18 @@ shipped to the workers. Each finished point is written at once, atomically, to
 again (after Ctrl-C, a kill, a crash, or with values added) reads the points it has and runs
 only the others. Every point runs with one BLAS thread, so the numbers are bit-identical in
 this process, in local processes and on Dask workers (of one machine type and library build).
+
+A point file carries the sha256 of its content: an edited or damaged one is run again. The
+points folder is held for the whole sweep (studies.files.folder_lock), so a second sweep of
+the same points is refused at once. SIGTERM stops the workers as Ctrl-C does; a full disk or
+a cache that cannot be written is one line naming the file, exit status 2.
 """
 
 import dataclasses
 import hashlib
 import json
 import logging
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,11 +35,11 @@ from .. import __version__
 from ..config import ConfigError, config_to_dict, load_config, source_label
 from ..config.schema import did_you_mean
 from ..errors import UserError
-from ..files import write_json_atomic
+from ..files import folder_lock, json_text, make_folder, write_json_atomic, writing
 from ..models.cache import body_digest, cached_reduced_body
 from ..models.vehicle import build_vehicle
 from .device_variants import VARIANTS, device_ride
-from .executor import executor
+from .executor import Terminated, executor, stop_on_sigterm
 from .swept_key import path_tokens, resolve_path, set_value, sweep_configs
 
 __all__ = ["SCHEMA", "SweepResult", "resolve_path", "sweep", "sweep_command", "sweep_configs",
@@ -120,11 +126,29 @@ def _point_key(config, device, body):
                     "device": device, "body": None if body is None else body_digest(body)})
 
 
+def _content_sha256(point):
+    """sha256 of a point's JSON (without its ``sha256``), as a reader of the file parses it."""
+    content = {k: v for k, v in json.loads(json_text(point)).items() if k != "sha256"}
+    return hashlib.sha256(json_text(content, sort_keys=True).encode()).hexdigest()
+
+
+def _write_point(path, point):
+    """Write a finished point with the sha256 of its content, atomically."""
+    with writing("the sweep point", path):
+        write_json_atomic(path, {**point, "sha256": _content_sha256(point)})
+
+
 def _read_point(path, key, n_speeds):
-    """The ride of a finished point, or None if its file is absent or unusable."""
+    """The ride of a finished point, or None if its file is absent or unusable (logged)."""
     try:
         point = json.loads(path.read_text())
         if point.get("schema") == POINT_SCHEMA and point.get("key") == key:
+            if point.get("sha256") != _content_sha256(point):
+                problem = ("has no content hash (written by an older carbody)"
+                           if "sha256" not in point else
+                           "does not match its sha256 (edited or damaged)")
+                log.warning("sweep point %s %s; running it again", path, problem)
+                return None
             result = point["result"]
             if all(len(result[k]) == n_speeds for k in ("rms_mps2", "sperling", "errors")):
                 return result
@@ -194,21 +218,35 @@ def sweep(config, kind=None, scheduler=None, workers=None, cache_dir=None, progr
     Returns
     -------
     SweepResult
+
+    Raises
+    ------
+    UserError
+        The cache cannot be written (full disk, no permission, a file in its place), or
+        another sweep is writing the same points.
     """
+    configs = sweep_configs(config)
+    _check_devices(config, config.sweep.devices)
+    cache = Path(cache_dir or config.sweep.cache_dir)
+    folder = sweep_folder(config, cache)
+    make_folder(folder, f"sweep.cache_dir: cannot create the points folder {folder}")
+    with folder_lock(folder, "sweep.cache_dir", "carbody sweep of these points",
+                     "wait for it to end: run again, this sweep then reads its points"):
+        return _sweep_into(folder, config, configs, kind, scheduler, workers, cache, progress)
+
+
+def _sweep_into(folder, config, configs, kind, scheduler, workers, cache, progress):
+    """:func:`sweep` with its points folder ``folder`` created and locked."""
     start = time.perf_counter()
     s = config.sweep
-    configs = sweep_configs(config)
-    _check_devices(config, s.devices)
     scheduler = scheduler or s.scheduler
     kind = kind or ("dask" if scheduler else s.executor)
     workers = workers or s.workers
-    cache = Path(cache_dir or s.cache_dir)
     bodies = _fe_bodies(configs, cache, progress)
     for value_config, body in zip(configs, bodies, strict=True):
         build_vehicle(value_config, reduced=body)  # vehicle rules checked here, not in a worker
     solved = time.perf_counter()
 
-    folder = sweep_folder(config, cache)
     keys, results, pending = _plan(configs, bodies, s.devices, folder,
                                    len(config.track.speeds_kmh))
     resumed = sum(1 for k in keys.values() if k in results)
@@ -220,7 +258,7 @@ def sweep(config, kind=None, scheduler=None, workers=None, cache_dir=None, progr
             with _bar(len(keys), resumed, progress) as bar:
                 for key, result in _run(ex, configs, bodies, pending):
                     i, device = pending[key]
-                    write_json_atomic(folder / f"{key}.json", {
+                    _write_point(folder / f"{key}.json", {
                         "schema": POINT_SCHEMA, "key": key, "path": s.path,
                         "value": s.values[i], "device": device, "result": result})
                     results[key] = result
@@ -231,7 +269,6 @@ def sweep(config, kind=None, scheduler=None, workers=None, cache_dir=None, progr
 
 def _plan(configs, bodies, devices, folder, n_speeds):
     """Point keys per (value, device), the finished points' rides, the points to run."""
-    folder.mkdir(parents=True, exist_ok=True)
     keys, results, pending = {}, {}, {}
     for i, (config, body) in enumerate(zip(configs, bodies, strict=True)):
         for j, device in enumerate(devices):
@@ -285,18 +322,27 @@ def _assemble(config, keys, results, description, seconds, resumed):
 
 
 # ---------------------------------------------------------------- command line
+def _saved_in(config):
+    """Where an interrupted sweep's finished points are."""
+    return sweep_folder(config) if config.sweep.path else config.sweep.cache_dir
+
+
 def sweep_command(args):
     """``carbody sweep CONFIG --json OUT [--scheduler ADDRESS] [--workers N]``."""
     if args.workers is not None and args.workers < 1:
         raise UserError(f"--workers: must be >= 1, got {args.workers}")
     config = load_config(args.config)
     try:
-        result = sweep(config, scheduler=args.scheduler, workers=args.workers)
+        with stop_on_sigterm():
+            result = sweep(config, scheduler=args.scheduler, workers=args.workers)
     except KeyboardInterrupt:
-        where = sweep_folder(config) if config.sweep.path else config.sweep.cache_dir
-        print(f"\ninterrupted; the finished points are saved in {where}: run the same "
-              "command again to resume", flush=True)
+        print(f"\ninterrupted; the finished points are saved in {_saved_in(config)}: run the "
+              "same command again to resume", flush=True)
         raise SystemExit(130) from None
+    except Terminated:
+        print(f"terminated (SIGTERM); the finished points are saved in {_saved_in(config)}: "
+              "run the same command again to resume", file=sys.stderr, flush=True)
+        raise SystemExit(143) from None
     try:
         write_json_atomic(args.json, result.to_json())
     except OSError as e:

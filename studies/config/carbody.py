@@ -10,13 +10,14 @@ from dataclasses import dataclass
 
 from fem.carbody import THEORIES, PointMass
 
+from ..errors import ConfigError
 from .reduction import ReductionConfig
 from .schema import Check, Field, between, fail, nonnegative, one_of, positive
-from .shell import DeckConfig, MeshConfig, ShellConfig
+from .shell import DeckConfig, MeshConfig, ShellConfig, layout_arguments
 
 __all__ = [
     "CARBODY_SPECS", "MAX_ELEMENTS", "MAX_MODES", "MODELS", "PROPERTY_KEYS", "AnalysisConfig",
-    "BeamConfig", "CarbodyConfig", "SectionStation", "check_carbody"
+    "BeamConfig", "CarbodyConfig", "SectionStation", "check_carbody", "check_shell_layout"
 ]
 
 PROPERTY_KEYS = ("EI_vertical", "EI_lateral", "GJ", "EA", "mass_per_length",
@@ -135,6 +136,42 @@ CARBODY_SPECS: dict[type, tuple[Field, ...]] = {
 }
 
 
+def _shell_key(message):
+    """``carbody.shell.<key>: ...`` for a message of fem.shell_carbody that starts with a key."""
+    head = message.split(":", 1)[0].split(" ", 1)[0]
+    known = {"length", "width", "height", "corner_radius", "element_size", "windows", "doors",
+             "frames", "underframe"}
+    if head.split(".", 1)[0] in known:
+        return f"carbody.shell.{message}"
+    return f"carbody.shell: {message}"
+
+
+def check_shell_layout(config) -> int:
+    """Check the parametric shell body's geometry without meshing it; its estimated DOF.
+
+    Openings, corner radius, frames and underframe must fit the body
+    (fem.shell_carbody.check_layout), and ``analysis.n_modes`` must be below the DOF count.
+
+    Returns
+    -------
+    int
+        Estimated number of DOF (six per node).
+    """
+    from fem.shell_carbody import check_layout
+
+    body = config.carbody
+    try:
+        n_nodes = check_layout(**layout_arguments(body.shell, body.length))
+    except ValueError as e:
+        raise ConfigError(_shell_key(str(e))) from None
+    n_dof = 6 * n_nodes
+    if config.analysis.n_modes > n_dof - 7:
+        raise fail("analysis.n_modes", f"must be below the body's about {n_dof} DOF "
+                   f"(carbody.shell.element_size = {body.shell.element_size!r})",
+                   config.analysis.n_modes)
+    return n_dof
+
+
 def check_carbody(config) -> None:
     """Rules that relate two keys: positions within the length, modes within the DOF count.
 
@@ -168,6 +205,8 @@ def check_carbody(config) -> None:
             raise fail(f"carbody.shell.underframe.{key}.properties",
                        "is for model 'beam'; a 'plates' member takes depth, width, "
                        "web_thickness and flange_thickness", "given")
+    if body.model == "shell":
+        check_shell_layout(config)
     elements = body.beam.elements
     n_max = 6 * (elements + 1) - 6
     if config.analysis.n_modes > n_max:

@@ -11,7 +11,7 @@ import logging
 from pathlib import Path
 
 from ..errors import ConfigError
-from .mesh_file import body_length_from_extent
+from .mesh_file import body_length_from_extent, warn_parts
 from .schema import config_path
 
 __all__ = ["configured_deck", "deck_body_length"]
@@ -26,11 +26,14 @@ def _read_deck(path, kind, units, _stamp):
     from fem.bdf_reader import read_bdf
     from fem.deck import DeckError
     from fem.inp_reader import read_inp
+    from fem.shell_mesh import check_mesh_quality
 
     try:
         deck = (read_inp if kind == "inp" else read_bdf)(path, units=units)
-    except DeckError as e:
+        check_mesh_quality(deck.mesh, Path(path).name)
+    except (DeckError, ValueError) as e:
         raise ConfigError(f"carbody.deck.file: {e}") from e
+    warn_parts(deck.mesh, Path(path).name)
     if deck.ignored:
         kinds = {}
         star = "*" if kind == "inp" else ""

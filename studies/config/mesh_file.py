@@ -7,6 +7,7 @@ from it. The model builder (:mod:`studies.models.shell`) reads the mesh through 
 
 import dataclasses
 import functools
+import logging
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,9 @@ from ..errors import ConfigError
 from .schema import config_path
 
 __all__ = ["LENGTH_TOLERANCE", "body_length_from_extent", "configured_mesh", "mesh_body_length",
-           "mesh_extent"]
+           "mesh_extent", "warn_parts"]
+
+log = logging.getLogger(__name__)
 
 # Relative agreement asked of a carbody.length given for a mesh body with the mesh's extent:
 # coordinates printed to 7 significant digits (float32 STL, many OBJ writers) are exact to
@@ -27,13 +30,28 @@ LENGTH_TOLERANCE = 1e-6
 def _read_mesh(path, merge_vertices, _stamp):
     """The mesh of a file without its unused vertices (cached on path, options, mtime, size)."""
     from fem.mesh_import import read_surface_mesh
-    from fem.shell_mesh import remove_unused_nodes
+    from fem.shell_mesh import check_mesh_quality, remove_unused_nodes
 
     try:
-        mesh = read_surface_mesh(path, merge_vertices=merge_vertices)
+        mesh = remove_unused_nodes(read_surface_mesh(path, merge_vertices=merge_vertices))[0]
+        check_mesh_quality(mesh, Path(path).name)
     except ValueError as e:
         raise ConfigError(f"carbody.mesh.file: {e}") from e
-    return remove_unused_nodes(mesh)[0]
+    warn_parts(mesh, Path(path).name, "" if merge_vertices else
+               "; an STL needs carbody.mesh.merge_vertices: true")
+    return mesh
+
+
+def warn_parts(mesh, name, hint=""):
+    """Log one warning if the mesh falls into several parts (the body is then a mechanism)."""
+    from fem.shell_mesh import connected_parts
+
+    n_parts, sizes = connected_parts(mesh)
+    if n_parts > 1:
+        log.warning("%s: %d parts that share no node (elements per part: %s%s): modes reports "
+                    "their zero-frequency modes, the coupling studies refuse the body%s", name,
+                    n_parts, ", ".join(map(str, sizes[:5])), ", ..." if n_parts > 5 else "",
+                    hint)
 
 
 def configured_mesh(config):

@@ -49,7 +49,10 @@ def fail(path: str, problem: str, value: Any = MISSING) -> ConfigError:
 
 def join_key(path: str, key: object) -> str:
     """The key path of ``key`` below ``path``: ``carbody.beam`` from ``carbody`` and ``beam``."""
-    return f"{path}.{key}" if path else str(key)
+    text = str(key)
+    if not text.isprintable() or not text:  # a key with a newline or a control character
+        text = repr(text)
+    return f"{path}.{text}" if path else text
 
 
 def _to_float(raw: Any, path: str) -> float:

@@ -14,6 +14,8 @@ from fem.shell_underframe import MODELS as MEMBER_MODELS
 from .schema import Field, between, fail, nonnegative, one_of, positive
 
 __all__ = [
+    "UNDERFRAME_MEMBERS",
+    "layout_arguments",
     "DECK_FORMATS",
     "DECK_UNITS",
     "DeckConfig",
@@ -343,3 +345,56 @@ SHELL_SPECS = {
         Field("underframe", UnderframeConfig, optional=True),
     ),
 }
+
+
+UNDERFRAME_MEMBERS = {"sole_bar": "sole_bar", "bolster": "bolster",
+                      "cross_members": "cross_member", "stringers": "stringer"}
+
+
+def _openings(o):
+    if o is None:
+        return None
+    return {"count": o.count, "width": o.width, "height": o.height, "sill": o.sill,
+            "sides": o.sides, "first_x": o.first_x, "pitch": o.pitch}
+
+
+def layout_arguments(shell, length):
+    """The geometry of a shell config as fem.shell_carbody.extruded_carbody takes it.
+
+    Openings, frame stations and the underframe's layout and models; the offsets are the
+    configured ones or 0 and a plate web reaches ``depth`` below the floor's mid-surface
+    unless ``eccentricity`` is given (studies.models.shell resolves the defaults, which
+    depend on the panels' depth). Enough for fem.shell_carbody.check_layout.
+
+    Returns
+    -------
+    dict
+    """
+    frames = None
+    if shell.frames is not None:
+        f = shell.frames
+        frames = {"spacing": f.spacing, "first_x": f.first_x,
+                  "eccentricity": f.eccentricity or 0.0}
+    underframe = None
+    if shell.underframe is not None:
+        underframe = {}
+        for key in UNDERFRAME_MEMBERS:
+            member = getattr(shell.underframe, key)
+            if member is None:
+                continue
+            e = member.eccentricity
+            entry = {"model": member.model, "eccentricity": e or 0.0}
+            if member.model == "plates":
+                entry = {"model": "plates",
+                         "web_height": member.depth if e is None else e + 0.5 * member.depth}
+            if key == "bolster":
+                entry["x"] = list(member.x or ())
+            elif key == "cross_members":
+                entry.update(pitch=member.pitch, first_x=member.first_x)
+            elif key == "stringers":
+                entry["y"] = list(member.y)
+            underframe[key] = entry
+    return {"length": length, "width": shell.width, "height": shell.height,
+            "corner_radius": shell.corner_radius, "element_size": shell.element_size,
+            "end_walls": shell.end_walls, "windows": _openings(shell.windows),
+            "doors": _openings(shell.doors), "frames": frames, "underframe": underframe}

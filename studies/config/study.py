@@ -30,6 +30,7 @@ import yaml
 from ..errors import ConfigError
 from .carbody import CARBODY_SPECS, AnalysisConfig, CarbodyConfig, check_carbody
 from .deck_file import deck_body_length
+from .limits import check_limits
 from .mesh_file import mesh_body_length
 from .reduction import REDUCTION_SPECS
 from .schema import Field, build_dataclass, did_you_mean, fail
@@ -161,6 +162,7 @@ def parse_config(data: object, source: str = "<string>") -> Config:
         config = deck_body_length(config, length_given)
     config = bolsters_at_bogies(config)
     check_carbody(config)
+    check_limits(config)
     return config
 
 
@@ -204,10 +206,16 @@ def load_config(path: str | Path | None = None) -> Config:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise ConfigError(f"{name}: {_yaml_message(exc)}") from None
+    except RecursionError:
+        raise ConfigError(f"{name}: nested too deeply to be a configuration (a configuration "
+                          "is a few levels of mappings and lists)") from None
     if data is None:
         raise ConfigError(f"{name}: the file is empty; expected a mapping with keys carbody, "
                           "analysis")
-    return parse_config(data, source=name)
+    try:
+        return parse_config(data, source=name)
+    except RecursionError:
+        raise ConfigError(f"{name}: nested too deeply to be a configuration") from None
 
 
 def _yaml_message(exc: yaml.YAMLError) -> str:

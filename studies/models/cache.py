@@ -13,9 +13,19 @@ change it (a vehicle parameter, a seat position, the track) finds the old entry:
   KEY hashing the modal KEY, ``carbody.reduction`` (without ``file``), the attachment points
   and the resolved damping.
 
+Every entry carries the sha256 of its content: a modes entry in its ``content_sha256`` array
+(of every other array: name, dtype, shape and bytes), a reduced body in its manifest's
+``manifest_sha256``, which covers the hash of ``KEY.npz`` (reduction.export; the reader also
+checks every array's content). An edited entry (a number changed, a NaN put in, a seat moved) or one
+written by an older carbody, without the hash, is therefore recomputed, like one that cannot
+be read (truncated, corrupt, foreign, another DOF count): each is logged in one line and
+overwritten; none stops a study.
+
 Entries are written atomically (reduction.export.write_bytes_atomic): a reader sees a whole
-entry or none. An entry that cannot be read (truncated, corrupt, foreign, another DOF count)
-is logged, ignored and recomputed; it never stops a study.
+entry or none. The temporary files that killed writes left are deleted by the next use of
+their folder an hour later (a younger one may be another process's write in progress). A cache
+that cannot be written (full disk, no permission, a file in its place) is a one-line
+UserError naming the entry.
 """
 
 import dataclasses
@@ -34,6 +44,7 @@ from reduction.export import read_reduced, write_bytes_atomic, write_reduced
 from .. import __version__
 from ..config import config_to_dict
 from ..config.schema import config_path
+from ..files import make_folder, remove_leftovers, writing
 from .carbody import build_model
 from .modes import ModalAnalysis, modal_analysis
 from .reduced_body import (
@@ -49,6 +60,7 @@ __all__ = ["SCHEMA", "body_digest", "cached_modal_analysis", "cached_reduced_bod
            "modes_key", "reduced_key", "solve_count"]
 
 SCHEMA = "carbody.cache/1"
+LEFTOVER_AGE_S = 3600.0  # a temporary file this old is no write in progress
 log = logging.getLogger(__name__)
 _FE_SOURCES = ("fem/*.py", "studies/models/carbody.py", "studies/models/shell.py",
                "studies/models/modes.py", "studies/config/mesh_file.py")
@@ -112,6 +124,30 @@ def solve_count():
     return _solves["modal_analysis"]
 
 
+def _arrays_sha256(arrays):
+    """sha256 of named arrays: each name, dtype, shape and C-order bytes, in name order."""
+    digest = hashlib.sha256()
+    for name in sorted(arrays):
+        value = np.asarray(arrays[name])
+        digest.update(json.dumps([name, value.dtype.str, list(value.shape)]).encode())
+        digest.update(value.tobytes(order="C"))
+    return digest.hexdigest()
+
+
+def _entries(cache_dir, kind):
+    """The folder of the ``kind`` entries, rid of the leftovers of writes killed long ago."""
+    folder = Path(cache_dir) / kind
+    remove_leftovers(folder, older_than_s=LEFTOVER_AGE_S)
+    return folder
+
+
+def _write_entry(path, data):
+    """Write the cache file ``path`` atomically; an OSError is a one-line UserError."""
+    make_folder(path.parent, f"cannot create the cache folder {path.parent}")
+    with writing("the cache entry", path):
+        write_bytes_atomic(path, data)
+
+
 def _write_modes(path, key, analysis):
     modes = analysis.modes
     arrays = {
@@ -125,10 +161,19 @@ def _write_modes(path, key, analysis):
             len(analysis.energy_shares), len(modes.omega)),
         "eigen_seconds": np.array(analysis.seconds["eigen"]),
     }
+    arrays["content_sha256"] = np.array(_arrays_sha256(arrays))
     buffer = io.BytesIO()
     np.savez(buffer, **arrays)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_bytes_atomic(path, buffer.getvalue())
+    _write_entry(path, buffer.getvalue())
+
+
+def _content_problem(recorded, actual):
+    """Why an entry's content hash does not hold, or None if it does."""
+    if recorded is None:
+        return "has no content hash (written by an older carbody)"
+    if recorded != actual:
+        return "does not match its sha256 (edited or damaged)"
+    return None
 
 
 def _read_modes(path, key):
@@ -138,18 +183,21 @@ def _read_modes(path, key):
     try:
         with np.load(path, allow_pickle=False) as f:
             entry = {k: f[k] for k in f.files}
+        recorded = entry.pop("content_sha256", None)
         n_dof, n = int(entry["n_dof"]), len(entry["omega"])
         ok = (str(entry["schema"]) == SCHEMA and str(entry["key"]) == key
               and entry["shapes"].shape == (n_dof, n)
               and entry["rigid_body_shapes"].shape[0] == n_dof
               and len(entry["labels"]) in (0, n) and entry["shares"].shape[1:] == (n,)
               and len(entry["share_kinds"]) == len(entry["shares"]))
+        problem = ("does not match its name or shapes" if not ok else _content_problem(
+            None if recorded is None else str(recorded), _arrays_sha256(entry)))
     except Exception as e:  # noqa: BLE001 - any unreadable entry is recomputed
         log.warning("cache entry %s is unreadable (%s: %s); recomputing", path,
                     type(e).__name__, e)
         return None
-    if not ok:
-        log.warning("cache entry %s does not match its name or shapes; recomputing", path)
+    if problem is not None:
+        log.warning("cache entry %s %s; recomputing", path, problem)
         return None
     return entry
 
@@ -175,7 +223,7 @@ def cached_modal_analysis(config, cache_dir, n_modes=None):
     config = dataclasses.replace(
         config, analysis=dataclasses.replace(config.analysis, n_modes=n_modes))
     key = modes_key(config, n_modes)
-    path = Path(cache_dir) / "modes" / f"{key}.npz"
+    path = _entries(cache_dir, "modes") / f"{key}.npz"
     start = time.perf_counter()
     entry = _read_modes(path, key)
     if entry is not None:
@@ -221,17 +269,8 @@ def cached_reduced_body(config, cache_dir):
     if config.carbody.reduction.file:
         return fe_reduced_body(config)
     key = reduced_key(config)
-    base = Path(cache_dir) / "reduced" / key
-    body = None
-    if base.with_suffix(".yaml").is_file():
-        try:
-            body = read_reduced(base.with_suffix(".yaml"))
-        except Exception as e:  # noqa: BLE001 - any unreadable entry is recomputed
-            log.warning("cache entry %s is unreadable (%s: %s); recomputing", base,
-                        type(e).__name__, e)
-        if body is not None and (body.source or {}).get("cache_key") != key:
-            log.warning("cache entry %s does not match its name; recomputing", base)
-            body = None
+    base = _entries(cache_dir, "reduced") / key
+    body = _read_reduced_entry(base, key)
     if body is not None:
         if config.carbody.reduction.residual_modes:
             warn_residual_in_band(body.frequency_hz[body.n_modes - residual_count(body):],
@@ -240,9 +279,32 @@ def cached_reduced_body(config, cache_dir):
     analysis = cached_modal_analysis(config, cache_dir, solve_config(config).analysis.n_modes)
     body, _ = reduce_config(config, analysis=analysis)
     body = dataclasses.replace(body, source={**(body.source or {}), "cache_key": key})
-    base.parent.mkdir(parents=True, exist_ok=True)
-    write_reduced(base, body)
+    _write_reduced_entry(base, body)
     return read_reduced(base.with_suffix(".yaml"))  # the very bytes a warm call returns
+
+
+def _read_reduced_entry(base, key):
+    """The reduced body of the cache entry ``base``, or None if absent or unusable (logged)."""
+    manifest = base.with_suffix(".yaml")
+    if not manifest.is_file():
+        return None
+    try:
+        body = read_reduced(manifest)  # both hashes and the content (reduction.export)
+    except Exception as e:  # noqa: BLE001 - any unreadable entry is recomputed
+        log.warning("cache entry %s is unusable (%s: %s); recomputing", base,
+                    type(e).__name__, e)
+        return None
+    if (body.source or {}).get("cache_key") != key:
+        log.warning("cache entry %s does not match its name; recomputing", base)
+        return None
+    return body
+
+
+def _write_reduced_entry(base, body):
+    """Write the reduced body's ``.npz`` and then its ``.yaml``: the entry is whole."""
+    make_folder(base.parent, f"cannot create the cache folder {base.parent}")
+    with writing("the cache entry", base.with_suffix(".yaml")):
+        write_reduced(base, body)
 
 
 def body_digest(body):

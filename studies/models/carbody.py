@@ -10,10 +10,11 @@ import math
 import numpy as np
 
 from fem.description import BeamDescription, TotalMassError, carbody_model
-from fem.memory import SolveMemoryError, largest_solve
+from fem.eigen import available_solver
+from fem.memory import SolveMemoryError, check_solve_memory, largest_solve
 from fem.properties import BeamSection, thin_walled_box_inertias
 
-from ..config.carbody import PROPERTY_KEYS
+from ..config.carbody import PROPERTY_KEYS, check_shell_layout
 from ..errors import ConfigError
 
 __all__ = ["beam_section", "build_model", "carbody_description"]
@@ -109,6 +110,12 @@ def build_model(config):
         or mesh body whose free-free solve would not fit in the machine's memory (refused
         before assembly, with the estimate and what would fit).
     """
+    if config.carbody.model == "shell":  # the size from the layout, before meshing
+        n_dof = check_shell_layout(config)
+        try:
+            check_solve_memory(n_dof, available_solver("auto"), config.analysis.n_modes)
+        except SolveMemoryError as e:
+            raise ConfigError(_memory_message(config, e)) from None
     description = carbody_description(config)
     try:
         return carbody_model(description, n_modes=config.analysis.n_modes)

@@ -7,14 +7,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fem.eigen import Modes, free_free_modes, modal_mass_at_unit_displacement
+from fem.eigen import ZERO_FREQUENCY_HZ, Modes, free_free_modes, modal_mass_at_unit_displacement
 from fem.labels import DOF_GROUPS, energy_shares, labels_from_shares
 
 from ..config import source_label
 from ..errors import ConfigError
 from .carbody import build_model
 
-__all__ = ["ModalAnalysis", "external_modes", "modal_analysis", "modes_summary",
+__all__ = ["MECHANISM", "ModalAnalysis", "external_modes", "modal_analysis", "modes_summary",
+           "require_no_mechanism",
            "format_modes_table"]
 
 SCHEMA = "carbody.modes/1"
@@ -69,6 +70,24 @@ def _element_count(model):
     return len(mesh.quads) + len(mesh.triangles)
 
 
+MECHANISM = "mechanism (zero frequency)"
+
+
+def require_no_mechanism(modes):
+    """Raise ConfigError if the modes hold zero-frequency motions besides the six rigid ones.
+
+    ``carbody modes`` reports such modes (labelled :data:`MECHANISM`); every study that
+    couples the body to a vehicle refuses it: a body that falls apart has no ride comfort.
+    """
+    n = modes.n_mechanisms
+    if n:
+        raise ConfigError(
+            f"carbody: {n} elastic mode(s) below {ZERO_FREQUENCY_HZ:g} Hz besides the six "
+            "rigid-body modes: the body is a mechanism (parts that do not connect, or mesh "
+            "facets that share no vertices); for an imported mesh set carbody.mesh."
+            "merge_vertices: true, else connect the parts (carbody modes lists them)")
+
+
 def modal_analysis(config):
     """Assemble the carbody of ``config`` and compute its free-free modes.
 
@@ -87,9 +106,16 @@ def modal_analysis(config):
     if config.carbody.modes_file:
         modes = external_modes(config, model, R)
     else:
+        n_max = model.K.shape[0] - R.shape[1] - 1
+        if config.analysis.n_modes > n_max:
+            raise ConfigError(f"analysis.n_modes (or carbody.reduction.n_modes): "
+                              f"{config.analysis.n_modes} modes asked, the model has "
+                              f"{model.K.shape[0]} DOF: at most {n_max} elastic modes")
         modes = free_free_modes(model.K, model.M, R, n_modes=config.analysis.n_modes)
     shares = _energy_shares(model, modes)
     labels = labels_from_shares(np.column_stack(list(shares.values())), shares)
+    labels = tuple(MECHANISM if f < ZERO_FREQUENCY_HZ else label
+                   for f, label in zip(modes.frequency_hz, labels, strict=True))
     modes = dataclasses.replace(modes, labels=labels)
     solved = time.perf_counter()
     return ModalAnalysis(
@@ -216,6 +242,10 @@ def external_modes(config, model, rigid_body_modes):
         frd = read_frd_modes(path)
     except DeckError as e:
         raise ConfigError(f"{key}: {e}") from e
+    for name, values in (("coordinates", frd.coordinates), ("frequencies", frd.frequency_hz),
+                         ("displacements", frd.displacements)):
+        if not np.all(np.isfinite(values)):
+            raise ConfigError(f"{key}: {path.name}: its {name} are not all finite numbers")
     nodes = np.asarray(model.mesh.nodes, float)
     scale, shift = 1.0, np.zeros(3)
     if body.model == "deck":
@@ -245,6 +275,9 @@ def external_modes(config, model, rigid_body_modes):
         raise ConfigError(f"{key}: {path.name} does not start with the six rigid-body modes of a "
                           f"free-free *FREQUENCY step (its modes: {np.round(f[:7], 4).tolist()} "
                           f"Hz)")
+    if np.any(np.diff(f[6:]) < 0) or np.any(f[6:] <= 0):
+        raise ConfigError(f"{key}: {path.name}: its elastic frequencies must be > 0 and "
+                          "ascending")
     n = config.analysis.n_modes
     if len(f) - 6 < n:
         raise ConfigError(f"analysis.n_modes: {n}, but {path.name} holds {len(f) - 6} elastic "

@@ -14,6 +14,7 @@ import logging
 
 import numpy as np
 
+from fem.eigen import ZERO_FREQUENCY_HZ
 from reduction.attachment import AttachmentPoint, suspension_points
 from reduction.basis import modal_damping, select_modes
 from reduction.export import ReducedFileError, read_reduced
@@ -23,8 +24,10 @@ from ..config import ConfigError, config_to_dict
 from ..config.deck_file import configured_deck
 from ..config.mesh_file import mesh_extent
 from ..config.schema import config_path
+from ..config.study import check_vehicle
 
-__all__ = ["attachment_points", "damping_function", "fe_reduced_body", "kept_modes",
+__all__ = ["attachment_points", "check_reduced_for", "damping_function", "fe_reduced_body",
+           "kept_modes",
            "carbody_digest", "reduce_config", "reduction_file", "reduction_source", "solve_config",
            "with_fe_carbody", "format_reduction_table"]
 
@@ -45,6 +48,7 @@ def attachment_points(config, device_x=None):
     tuple of reduction.attachment.AttachmentPoint
         Seats, hangers, user points, then the floor line.
     """
+    check_vehicle(config)  # the bogies and devices on the body
     r, length = config.carbody.reduction, config.carbody.length
     bogie_x = config.vehicle.bogies.positions(length)
     if device_x is None:
@@ -178,11 +182,13 @@ def reduce_config(config, analysis=None, device_x=None):
     body : reduction.export.ReducedBody
     analysis : studies.models.modes.ModalAnalysis
     """
-    from .modes import modal_analysis  # imported here: studies.models.modes imports the model
+    # imported here: studies.models.modes imports the model
+    from .modes import modal_analysis, require_no_mechanism
 
     r = config.carbody.reduction
     if analysis is None:
         analysis = modal_analysis(solve_config(config))
+    require_no_mechanism(analysis.modes)
     points = attachment_points(config, device_x)
     try:
         residual = residual_basis(analysis.model, analysis.modes, points,
@@ -222,14 +228,60 @@ def reduction_file(config):
     return config_path(config, name) if name else None
 
 
+POINT_TOLERANCE = 1e-3  # m: a point of the file is the configuration's within 1 mm
+
+
+def check_reduced_for(config, body, device_x=None):
+    """Raise ConfigError unless a reduced body read from a file belongs to the configuration.
+
+    Its ``source.length`` must be ``carbody.length``, its ``source.carbody_sha256`` the
+    configuration's (:func:`carbody_digest`), and
+    every seat, hanger and user point of the configuration must be in the file, at its
+    position within :data:`POINT_TOLERANCE`.
+    """
+    key = "carbody.reduction.file"
+    length = config.carbody.length
+    got_length = (body.source or {}).get("length")
+    if not isinstance(got_length, int | float) or abs(got_length - length) > 1e-9 * length:
+        raise ConfigError(f"{key}: the reduced body is {got_length!r} m long, carbody.length is "
+                          f"{length:g} m")
+    expected, got = carbody_digest(config), (body.source or {}).get("carbody_sha256")
+    if got != expected:
+        raise ConfigError(f"{key}: reduced from another body (carbody_sha256 {str(got)[:12]}..., "
+                          f"this configuration's {expected[:12]}...); reduce this configuration "
+                          "again (carbody reduce CONFIG --out FILE)")
+    if np.any(body.frequency_hz < ZERO_FREQUENCY_HZ):
+        raise ConfigError(f"{key}: {int(np.sum(body.frequency_hz < ZERO_FREQUENCY_HZ))} mode(s) "
+                          f"below {ZERO_FREQUENCY_HZ:g} Hz: the body it was reduced from is a "
+                          "mechanism")
+    where = dict(zip(body.point_names, body.point_positions, strict=True))
+    for point in attachment_points(config, device_x):
+        if point.name.startswith("floor_"):
+            continue
+        if point.name not in where:
+            raise ConfigError(f"{key}: the file has no point {point.name!r} (it has "
+                              f"{', '.join(body.point_names[:6])}...); reduce again")
+        moved = float(np.linalg.norm(where[point.name] - np.asarray(point.position)))
+        if moved > POINT_TOLERANCE:
+            raise ConfigError(f"{key}: point {point.name!r} is at "
+                              f"{np.round(where[point.name], 4).tolist()} m in the file, "
+                              f"{np.round(point.position, 4).tolist()} m in the configuration "
+                              f"({moved:.3g} m apart); reduce again")
+
+
 def fe_reduced_body(config, device_x=None):
-    """The reduced body that ``vehicle.carbody.modes: fe`` uses: read from the file or solved."""
+    """The reduced body that ``vehicle.carbody.modes: fe`` uses: read from the file or solved.
+
+    A file is checked for belonging to the configuration (:func:`check_reduced_for`).
+    """
     path = reduction_file(config)
     if path is not None:
         try:
-            return read_reduced(path)
+            body = read_reduced(path)
         except ReducedFileError as e:
             raise ConfigError(f"carbody.reduction.file: {e}") from e
+        check_reduced_for(config, body, device_x)
+        return body
     return reduce_config(config, device_x=device_x)[0]
 
 

@@ -19,7 +19,7 @@ from fem.shell_underframe import box_member_section, flange_cap_section
 from fem.shell_underframe import member_section as fem_member_section
 
 from ..config.mesh_file import LENGTH_TOLERANCE, configured_mesh, mesh_extent
-from ..config.shell import PANEL_GROUPS
+from ..config.shell import PANEL_GROUPS, UNDERFRAME_MEMBERS, layout_arguments
 from ..errors import ConfigError
 
 __all__ = ["deck_description", "member_section", "mesh_description", "panel_half_depth",
@@ -81,41 +81,36 @@ def member_eccentricity(shell, member):
     return panel_half_depth(shell, "floor") + 0.5 * member.depth
 
 
-UNDERFRAME_MEMBERS = {"sole_bar": "sole_bar", "bolster": "bolster",
-                      "cross_members": "cross_member", "stringers": "stringer"}
-
-
-def underframe_spec(shell):
+def underframe_spec(shell, layout):
     """The underframe of a shell config as fem.shell_underframe takes it, and its sections.
+
+    Parameters
+    ----------
+    shell : studies.config.shell.ShellConfig
+    layout : dict or None
+        ``layout_arguments(shell, length)["underframe"]``: placement and models.
 
     Returns
     -------
     spec : dict or None
+        ``layout`` with each member's eccentricity (or web height) resolved.
     sections : dict of str to fem.properties.BeamSection
         By member name (fem.shell_underframe.MEMBER_NAMES).
     webs : dict of str to fem.properties.ShellSection
         The web of each ``plates`` member, by member name (its face group).
     """
-    u = shell.underframe
-    if u is None:
+    if layout is None:
         return None, {}, {}
     spec, sections, webs = {}, {}, {}
     m = shell.material
-    for key, name in UNDERFRAME_MEMBERS.items():
-        member = getattr(u, key)
-        if member is None:
-            continue
-        entry = {"eccentricity": member_eccentricity(shell, member), "model": member.model}
+    for key, entry in layout.items():
+        member, name = getattr(shell.underframe, key), UNDERFRAME_MEMBERS[key]
+        e = member_eccentricity(shell, member)
         if member.model == "plates":
-            entry["web_height"] = entry.pop("eccentricity") + 0.5 * member.depth
+            spec[key] = {**entry, "web_height": e + 0.5 * member.depth}
             webs[name] = plate_section(m.E, m.nu, m.rho, member.web_thickness)
-        if key == "bolster":
-            entry["x"] = list(member.x or ())
-        elif key == "cross_members":
-            entry.update(pitch=member.pitch, first_x=member.first_x)
-        elif key == "stringers":
-            entry["y"] = list(member.y)
-        spec[key] = entry
+        else:
+            spec[key] = {**entry, "eccentricity": e}
         sections[name] = member_section(shell, member)
     return spec, sections, webs
 
@@ -134,13 +129,6 @@ def shell_sections(shell, nonstructural_mass_per_area=None):
     return {g: _panel_section(shell, g, nsm) for g in PANEL_GROUPS}
 
 
-def _openings(o):
-    if o is None:
-        return None
-    return {"count": o.count, "width": o.width, "height": o.height, "sill": o.sill,
-            "sides": o.sides, "first_x": o.first_x, "pitch": o.pitch}
-
-
 def shell_description(config):
     """The description of a configuration's parametric shell body (``carbody.model: shell``).
 
@@ -153,19 +141,20 @@ def shell_description(config):
     fem.description.ShellDescription
     """
     body, shell = config.carbody, config.carbody.shell
+    layout = layout_arguments(shell, body.length)
     frame = frames = None
     if shell.frames is not None:
         f, m = shell.frames, shell.material
         frame = box_frame_section(m.E, m.nu, m.rho, f.depth, f.width, f.thickness)
         eccentricity = f.eccentricity if f.eccentricity is not None else (
             panel_half_depth(shell, "side") + 0.5 * f.depth)
-        frames = {"spacing": f.spacing, "first_x": f.first_x, "eccentricity": eccentricity}
-    underframe, member_sections, webs = underframe_spec(shell)
+        frames = {**layout["frames"], "eccentricity": eccentricity}
+    underframe, member_sections, webs = underframe_spec(shell, layout["underframe"])
     return ShellDescription(
         length=body.length, width=shell.width, height=shell.height,
         sections={**shell_sections(shell), **webs}, corner_radius=shell.corner_radius,
         element_size=shell.element_size, end_walls=shell.end_walls,
-        windows=_openings(shell.windows), doors=_openings(shell.doors),
+        windows=layout["windows"], doors=layout["doors"],
         frames=frames, frame_section=frame, underframe=underframe,
         member_sections=member_sections, point_masses=body.point_masses,
         total_mass=shell.total_mass,

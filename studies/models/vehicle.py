@@ -58,10 +58,6 @@ def build_vehicle(config, devices=None, reduced=None):
                 from .reduced_body import fe_reduced_body
 
                 reduced = fe_reduced_body(config, [d.x for d in devices])
-            length = (reduced.source or {}).get("length", body.length)
-            if abs(length - body.length) > 1e-9 * body.length:
-                raise ConfigError(f"carbody.reduction.file: the reduced body is {length:g} m "
-                                  f"long, carbody.length is {body.length:g} m")
             carbody = reduced_modal_carbody(reduced, body.length, bogie_x,
                                             [d.x for d in devices],
                                             sides=body.reduction.sides)
