@@ -132,6 +132,9 @@ CONFIGS = [
     ("misspelt key", shell(windws=WINDOW), "carbody.shell.windws: unknown key"),
     ("a bogie off the body", nested(BEAM, "vehicle", "bogies", "semi_spacing", value=30.0),
      "vehicle.bogies.semi_spacing: must be within [0, 24.5]"),
+    ("a user point named like a seat", nested(BEAM, "carbody", "reduction", "points", value=[
+        {"name": "secondary_1_left", "position": [3.0, 0.0, 0.0]}]),
+     "carbody.reduction.points: names must be unique"),
     ("a device off the body", nested(BEAM, "vehicle", "devices", value=[
         {"x": 30.0, "mass": 4500.0, "stiffness": 1.6e5, "damping": 8e3}]),
      "vehicle.devices[0].x: must be within"),
@@ -467,6 +470,20 @@ ARGUMENTS = [
 @pytest.mark.parametrize(("argv", "match"), ARGUMENTS, ids=[" ".join(a[0]) for a in ARGUMENTS])
 def test_a_bad_argument_is_one_line(capsys, argv, match):
     fails_cleanly(capsys, argv, match)
+
+
+def test_a_worker_that_dies_is_one_line(monkeypatch, capsys):
+    from concurrent.futures.process import BrokenProcessPool
+
+    import studies.cli
+
+    def dies(args):
+        raise BrokenProcessPool("A process in the process pool was terminated abruptly")
+
+    monkeypatch.setattr(studies.cli, "_modes", dies)
+    assert main(["modes"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("error: a worker process died") and len(err.splitlines()) == 1
 
 
 def test_the_installed_command_prints_one_line_and_no_traceback(tmp_path):
