@@ -132,6 +132,12 @@ CONFIGS = [
     ("misspelt key", shell(windws=WINDOW), "carbody.shell.windws: unknown key"),
     ("a bogie off the body", nested(BEAM, "vehicle", "bogies", "semi_spacing", value=30.0),
      "vehicle.bogies.semi_spacing: must be within [0, 24.5]"),
+    ("floor points a nanometre apart", nested(BEAM, "carbody", "reduction", "floor_spacing",
+                                              value=1e-9),
+     "carbody.reduction.floor_spacing: puts 2.45e+10 points"),
+    ("more reduced modes than a beam has", nested(BEAM, "carbody", "reduction", "n_modes",
+                                                  value=999),
+     "(or carbody.reduction.n_modes): 999 modes asked, the model has 186 DOF"),
     ("a user point named like a seat", nested(BEAM, "carbody", "reduction", "points", value=[
         {"name": "secondary_1_left", "position": [3.0, 0.0, 0.0]}]),
      "carbody.reduction.points: names must be unique"),

@@ -27,6 +27,7 @@ MODELS = ("beam", "shell", "mesh", "deck")
 PLANNED_MODELS = ()
 MAX_ELEMENTS = 2_000_000
 MAX_MODES = 1000
+MAX_FLOOR_POINTS = 10_000  # output points along the floor line (carbody.reduction.floor_spacing)
 
 
 @dataclass(frozen=True)
@@ -207,6 +208,10 @@ def check_carbody(config) -> None:
                        "web_thickness and flange_thickness", "given")
     if body.model == "shell":
         check_shell_layout(config)
+    spacing = body.reduction.floor_spacing
+    if body.length / spacing > MAX_FLOOR_POINTS:
+        raise fail("carbody.reduction.floor_spacing", f"puts {body.length / spacing:.3g} points "
+                   f"on the {body.length:g} m floor line; at most {MAX_FLOOR_POINTS}", spacing)
     elements = body.beam.elements
     n_max = 6 * (elements + 1) - 6
     if config.analysis.n_modes > n_max:
