@@ -153,6 +153,14 @@ def test_a_configuration_that_does_not_fit_is_one_line(tmp_path, capsys, data, m
     fails_cleanly(capsys, ["ride", write_yaml(tmp_path / "c.yaml", data)], match)
 
 
+def test_a_body_too_large_for_the_memory_is_refused_before_meshing(tmp_path, capsys):
+    # 1 mm elements on the 6 m tube: about 1.4e8 DOF, some 650 GB for the solve
+    line = fails_cleanly(capsys, ["modes", write_yaml(tmp_path / "c.yaml",
+                                                      shell(element_size=0.001))],
+                         "carbody.shell.element_size: the free-free solve of")
+    assert "allowed here: at least" in line
+
+
 RAW_FILES = [
     ("not YAML", "carbody: {beam: [\n", "line"),
     ("a list at the top", "- 1\n- 2\n", "the top level must be a mapping"),
