@@ -23,7 +23,9 @@ as a beam cap along the web's lower edge (:func:`flange_cap_section`). Webs that
 the nodes of their common vertical line, so a cross-member is welded to the sole bar's web.
 With the floor as its upper flange such a member is an open I (or T) section: web shear,
 shear lag and the local modes of the web are in the model, and the seats and hangers attach
-to the flange.
+to the flange. The edges where a web meets the floor or another web belong to three
+or four faces: such a mesh is not a two-sided surface, so fem.shell_mesh.check_conforming
+(which expects one) does not apply to it; fem.shell_mesh.check_mesh_quality does.
 
 The member names are those of :data:`MEMBER_NAMES`, which also holds the ring frames' name.
 """
