@@ -12,7 +12,14 @@ from numpy.testing import assert_allclose, assert_array_equal
 from scipy.spatial import cKDTree
 
 from fem.shell_carbody import END, GROUP_NAMES, extruded_carbody, section_ring, wang2022_default
-from fem.shell_mesh import ShellMesh, boundary_edges, check_conforming, face_normals, mesh_area
+from fem.shell_mesh import (
+    ShellMesh,
+    boundary_edges,
+    check_conforming,
+    check_mesh_quality,
+    face_normals,
+    mesh_area,
+)
 
 
 def n_edges(mesh):
@@ -328,6 +335,7 @@ def test_plate_members_hang_their_webs_below_the_floor_and_weld_where_they_cross
     mesh = extruded_carbody(L, W, 2.0, corner_radius=r, element_size=0.2,
                             underframe=underframe)
     assert mesh.group_names[4:] == ("sole_bar", "bolster")
+    check_mesh_quality(mesh)  # (webs meet the floor in edges of three faces: not two-sided)
     area = mesh_area(mesh)
     half_floor = 0.5 * W - r
     assert area["sole_bar"] == pytest.approx(2 * L * 0.3, rel=1e-12)  # two webs, full length
