@@ -31,6 +31,7 @@ __all__ = [
     "Modes",
     "free_free_modes",
     "mass_orthonormalise",
+    "mechanism_count",
     "modal_mass_at_unit_displacement",
     "shift_invert_solver",
 ]
@@ -81,8 +82,13 @@ class Modes:
 
     @property
     def n_mechanisms(self):
-        """Elastic modes below :data:`ZERO_FREQUENCY_HZ`: zero-energy motions besides the six."""
-        return int(np.count_nonzero(self.frequency_hz < ZERO_FREQUENCY_HZ))
+        """Elastic modes below :data:`ZERO_FREQUENCY_HZ` (:func:`mechanism_count`)."""
+        return mechanism_count(self.frequency_hz)
+
+
+def mechanism_count(frequency_hz):
+    """Elastic modes below :data:`ZERO_FREQUENCY_HZ`: zero-energy motions besides the six."""
+    return int(np.count_nonzero(np.asarray(frequency_hz) < ZERO_FREQUENCY_HZ))
 
 
 def mass_orthonormalise(V, M):

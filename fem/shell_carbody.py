@@ -48,10 +48,12 @@ from .shell_end_wall import end_wall_quads
 from .shell_mesh import ShellMesh, remove_unused_nodes
 from .shell_underframe import (
     FRAME,
+    MAX_STATIONS,
     MEMBER_NAMES,
     check_keys,
     member_lines,
     member_stations,
+    pitched_stations,
     plate_members,
     underframe_beams,
     web_plates,
@@ -198,23 +200,13 @@ def _check_overlaps(openings, tol):
 
 
 def _frame_stations(spec, length, tol):
-    if spec is None:
-        return np.zeros(0)
-    check_keys(spec, FRAME_KEYS, "frames")
-    spacing = float(spec.get("spacing") or 0.0)
-    if spacing <= 0:
-        raise ValueError(f"frames: spacing must be > 0, got {spec.get('spacing')!r}")
-    first = spec.get("first_x")
-    if first is None:
-        first = 0.5 * (length - spacing * np.floor(length / spacing + 1e-9))
-    if not -tol <= first <= length + tol:
-        raise ValueError(f"frames: first_x = {first} m is outside the body (0 to {length} m)")
-    return np.arange(float(first), length + tol, spacing)
+    if spec is not None:
+        check_keys(spec, FRAME_KEYS, "frames")
+    return pitched_stations(spec, "spacing", length, tol, "frames")
 
 
 # --- the layout, checked before anything is meshed ---------------------------------------
 
-MAX_STATIONS = 10_000  # frames or cross-members along the body: 2.5 mm apart on a 25 m body
 MAX_GRID = 1e6  # elements along the body or around its section: 25 um on a 25 m body
 
 
@@ -231,19 +223,25 @@ def _layout(length, width, height, corner_radius, element_size, windows, doors, 
         raise ValueError(f"corner_radius: must be in [0, {0.5 * min(width, height):g}] m (half "
                          f"the smaller of width and height), got {r}")
     r = min(r, 0.5 * min(width, height))
-    for key, spec, pitch in (("frames", frames, "spacing"),
-                             ("underframe.cross_members", (underframe or {}).get(
-                                 "cross_members"), "pitch")):
-        step = (spec or {}).get(pitch)
-        if isinstance(step, int | float) and step > 0 and length / step > MAX_STATIONS:
-            raise ValueError(f"{key}: {pitch} {step:g} m puts {length / step:.3g} stations on "
-                             f"the {length:g} m body; at most {MAX_STATIONS}")
+    perimeter = 2.0 * (width + height)
+    if max(length, perimeter) / h > MAX_GRID:
+        raise ValueError(f"element_size: {h:g} m puts {max(length, perimeter) / h:.3g} elements "
+                         f"along the body or around its section; at most {MAX_GRID:g}")
     openings = np.concatenate([_openings(windows, "windows", length, height, r, tol),
                                _openings(doors, "doors", length, height, r, tol)])
     _check_overlaps(openings, tol)
     stations = _frame_stations(frames, length, tol)
     bolster_x, cross_x, stringer_y = member_stations(underframe, length, width, r, tol)
     return r, h, tol, openings, stations, bolster_x, cross_x, stringer_y
+
+
+def _grids(length, width, height, r, h, tol, openings, stations, bolster_x, cross_x,
+           stringer_y):
+    """The x grid, the side wall's z grid and :func:`_ring` of a checked layout."""
+    x = _grid(np.concatenate([[0.0, length], openings[:, 1], openings[:, 2], stations,
+                              bolster_x, cross_x]), h, tol)
+    wall_z = _grid(np.concatenate([[r, height - r], openings[:, 3], openings[:, 4]]), h, tol)
+    return x, wall_z, _ring(width, height, r, h, wall_z, stringer_y)
 
 
 def check_layout(length, width, height, corner_radius=0.0, element_size=0.25, end_walls=False,
@@ -270,14 +268,9 @@ def check_layout(length, width, height, corner_radius=0.0, element_size=0.25, en
     """
     r, h, tol, openings, stations, bolster_x, cross_x, stringer_y = _layout(
         length, width, height, corner_radius, element_size, windows, doors, frames, underframe)
-    perimeter = 2.0 * (width + height)
-    if max(length, perimeter) / h > MAX_GRID:
-        raise ValueError(f"element_size: {h:g} m puts {max(length, perimeter) / h:.3g} elements "
-                         f"along the body or around its section; at most {MAX_GRID:g}")
-    n_x = len(_grid(np.concatenate([[0.0, length], openings[:, 1], openings[:, 2], stations,
-                                    bolster_x, cross_x]), h, tol))
-    wall_z = _grid(np.concatenate([[r, height - r], openings[:, 3], openings[:, 4]]), h, tol)
-    n_ring = len(_ring(width, height, r, h, wall_z, stringer_y)[0])
+    x, wall_z, (ring, *_) = _grids(length, width, height, r, h, tol, openings, stations,
+                                   bolster_x, cross_x, stringer_y)
+    n_x, n_ring = len(x), len(ring)
     walls = 2.0 * (width / h + 1) * (height / h + 1) if end_walls else 0.0
     lines = {"sole_bar": 2 * n_x, "bolster": len(bolster_x) * width / h,
              "cross_members": len(cross_x) * width / h, "stringers": len(stringer_y) * n_x}
@@ -331,10 +324,8 @@ def extruded_carbody(length, width, height, corner_radius=0.0, element_size=0.25
     """
     r, h, tol, openings, stations, bolster_x, cross_x, stringer_y = _layout(
         length, width, height, corner_radius, element_size, windows, doors, frames, underframe)
-    x = _grid(np.concatenate([[0.0, length], openings[:, 1], openings[:, 2], stations,
-                              bolster_x, cross_x]), h, tol)
-    wall_z = _grid(np.concatenate([[r, height - r], openings[:, 3], openings[:, 4]]), h, tol)
-    ring, group, side, floor_y, n_arc = _ring(width, height, r, h, wall_z, stringer_y)
+    x, wall_z, (ring, group, side, floor_y, n_arc) = _grids(
+        length, width, height, r, h, tol, openings, stations, bolster_x, cross_x, stringer_y)
     shortest = min(np.diff(x).min(), np.diff(wall_z).min() if len(wall_z) > 1 else h,
                    0.5 * np.pi * r / n_arc if n_arc else h)
     if shortest < 0.2 * h:

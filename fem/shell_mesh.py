@@ -190,6 +190,15 @@ def boundary_edges(mesh):
     return np.column_stack(np.divmod(single, max(len(mesh.nodes), 1)))
 
 
+def _check_repeated_nodes(mesh, name=""):
+    """Raise ValueError naming the first faces (up to five) that use a node twice."""
+    for kind in ("quads", "triangles"):
+        faces = np.sort(getattr(mesh, kind), axis=1)
+        bad = np.flatnonzero(np.any(np.diff(faces, axis=1) == 0, axis=1))
+        if bad.size:
+            raise ValueError(f"{name}{kind} {bad[:5].tolist()} repeat a node")
+
+
 def check_conforming(mesh, check_orientation=True, tolerance=1e-9):
     """Raise ValueError unless the faces form a conforming surface mesh.
 
@@ -207,11 +216,7 @@ def check_conforming(mesh, check_orientation=True, tolerance=1e-9):
     tolerance : float
         Distances below ``tolerance`` times the bounding-box diagonal count as zero.
     """
-    for name in ("quads", "triangles"):
-        faces = np.sort(getattr(mesh, name), axis=1)
-        bad = np.flatnonzero(np.any(np.diff(faces, axis=1) == 0, axis=1))
-        if bad.size:
-            raise ValueError(f"{name} {bad[:5].tolist()} repeat a node")
+    _check_repeated_nodes(mesh)
     directed = _edges(mesh)
     if len(directed) == 0:
         return
@@ -249,39 +254,26 @@ def check_conforming(mesh, check_orientation=True, tolerance=1e-9):
                              f"{boundary[edge[i]].tolist()}: a T-junction (crack)")
 
 
-MAX_ASPECT_RATIO = 1.0e3  # longest edge over the shortest height of a face: a needle or sliver
+MAX_ASPECT_RATIO = 1.0e3  # longest edge squared over the area: a needle or sliver
 MAX_WARP = 0.1  # a quad's corner height above its mean plane over its mean edge length
 MIN_CORNER_RATIO = 1e-3  # a quad's smallest corner Jacobian over its largest: 179.94 degrees
 
 
-def _quality_arrays(mesh):
-    """Per face (quads, then triangles): area, aspect ratio, convexity and warp."""
-    p = mesh.nodes
-    out = {}
-    for name, faces in (("quads", mesh.quads), ("triangles", mesh.triangles)):
-        c = p[faces]  # (n, k, 3)
-        edges = np.roll(c, -1, axis=1) - c
-        length = np.linalg.norm(edges, axis=2)
-        if faces.shape[1] == 4:
-            normal = np.cross(c[:, 2] - c[:, 0], c[:, 3] - c[:, 1])
-        else:
-            normal = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
-        area = 0.5 * np.linalg.norm(normal, axis=1)
-        unit = normal / np.maximum(2.0 * area, np.finfo(float).tiny)[:, None]
-        # convex: every corner turns the same way about the face normal
-        turn = np.einsum("nkj,nj->nk", np.cross(edges, np.roll(edges, -1, axis=1)), unit)
-        convex = np.all(turn > 0, axis=1)
-        corner = turn.min(axis=1) / np.maximum(turn.max(axis=1), np.finfo(float).tiny)
-        longest = length.max(axis=1)
-        aspect = np.divide(longest**2, area, out=np.full_like(area, np.inf), where=area > 0)
-        if faces.shape[1] == 4:
-            centre = c.mean(axis=1)
-            warp = np.abs(np.einsum("nkj,nj->nk", c - centre[:, None], unit)).max(axis=1)
-            warp = warp / np.maximum(length.mean(axis=1), np.finfo(float).tiny)
-        else:
-            warp = np.zeros(len(faces))
-        out[name] = area, aspect, convex, warp, corner
-    return out
+def _shape_measures(faces, corners, normals):
+    """Convexity, corner ratio, aspect ratio numerator and warp of faces of non-zero area.
+
+    ``corners`` (n, k, 3) are the faces' corner coordinates, ``normals`` (n, 3) their unit
+    normals (fem.shell_mesh.face_normals).
+    """
+    edges = np.roll(corners, -1, axis=1) - corners
+    # convex: every corner turns the same way about the face normal
+    turn = np.einsum("nkj,nj->nk", np.cross(edges, np.roll(edges, -1, axis=1)), normals)
+    convex = np.all(turn > 0, axis=1)
+    corner = turn.min(axis=1) / turn.max(axis=1)
+    length = np.linalg.norm(edges, axis=2)
+    height = np.abs(np.einsum("nkj,nj->nk", corners - corners.mean(axis=1, keepdims=True),
+                              normals)).max(axis=1)
+    return convex, corner, length.max(axis=1) ** 2, height / length.mean(axis=1)
 
 
 def check_mesh_quality(mesh, name="mesh"):
@@ -290,12 +282,11 @@ def check_mesh_quality(mesh, name="mesh"):
     Refused: coordinates that are not finite; a face that repeats a node; a face of zero
     area; a quad that is not convex (a bow tie, or a re-entrant corner); a face whose aspect
     ratio (longest edge squared over the area: 1 for a square, 2.31 for an equilateral
-    triangle) exceeds
-    :data:`MAX_ASPECT_RATIO`; a quad with a corner of nearly 180 degrees (its smallest corner
-    Jacobian, the cross product of the two edges there, below :data:`MIN_CORNER_RATIO` of
-    its largest); a quad warped by more than :data:`MAX_WARP` of its size. Each
-    message names up to five faces, the worst first (zero-based numbers, quads and triangles
-    counted separately as in :class:`ShellMesh`).
+    triangle) exceeds :data:`MAX_ASPECT_RATIO`; a quad with a corner of nearly 180 degrees
+    (its smallest corner Jacobian, the cross product of the two edges there, below
+    :data:`MIN_CORNER_RATIO` of its largest); a quad warped by more than :data:`MAX_WARP` of
+    its size. Each message names up to five faces, the worst first (zero-based numbers, quads
+    and triangles counted separately as in :class:`ShellMesh`).
 
     Parameters
     ----------
@@ -309,38 +300,38 @@ def check_mesh_quality(mesh, name="mesh"):
     if bad.size:
         raise ValueError(f"{name}: node(s) {bad[:5].tolist()} have coordinates that are not "
                          f"finite: {mesh.nodes[bad[0]].tolist()}")
+    _check_repeated_nodes(mesh, f"{name}: ")
     size = max(float(np.linalg.norm(np.ptp(mesh.nodes[used], axis=0))), np.finfo(float).tiny)
+    areas = face_areas(mesh)
+    for kind, area in zip(("quads", "triangles"), areas, strict=True):
+        zero = np.flatnonzero(area <= 1e-14 * size**2)
+        if zero.size:
+            raise ValueError(f"{name}: {kind} {zero[:5].tolist()} have zero area (degenerate, "
+                             "or a bow tie)")
 
     def worst(mask, score):
         index = np.flatnonzero(mask)
         return index[np.argsort(-score[index])][:5].tolist()
 
-    for kind, faces in (("quads", mesh.quads), ("triangles", mesh.triangles)):
-        s = np.sort(faces, axis=1)
-        repeat = np.any(np.diff(s, axis=1) == 0, axis=1)
-        if np.any(repeat):
-            raise ValueError(f"{name}: {kind} {np.flatnonzero(repeat)[:5].tolist()} repeat a "
-                             "node (degenerate)")
-    quality = _quality_arrays(mesh)
-    for kind, (area, aspect, convex, warp, corner) in quality.items():
-        zero = area <= 1e-14 * size**2
-        if np.any(zero):
-            raise ValueError(f"{name}: {kind} {np.flatnonzero(zero)[:5].tolist()} have zero "
-                             "area (degenerate, or a bow tie)")
-        if kind == "quads" and not np.all(convex):
-            raise ValueError(f"{name}: quads {worst(~convex, -area)} are not convex (a bow tie "
-                             "or a re-entrant corner); split them into triangles or fix the "
-                             "node order")
-        flat = convex & (corner < MIN_CORNER_RATIO)
-        if kind == "quads" and np.any(flat):
-            raise ValueError(f"{name}: quads {worst(flat, -corner)} have a corner of nearly 180 "
-                             f"degrees (corner Jacobian ratio down to {corner.min():.3g}, allowed "
-                             f"{MIN_CORNER_RATIO:g}); make them triangles")
+    for kind, faces, area, normals in zip(("quads", "triangles"), (mesh.quads, mesh.triangles),
+                                          areas, face_normals(mesh), strict=True):
+        convex, corner, longest2, warp = _shape_measures(faces, mesh.nodes[faces], normals)
+        if kind == "quads":
+            if not np.all(convex):
+                raise ValueError(f"{name}: quads {worst(~convex, -area)} are not convex (a bow "
+                                 "tie or a re-entrant corner); split them into triangles or fix "
+                                 "the node order")
+            flat = corner < MIN_CORNER_RATIO
+            if np.any(flat):
+                raise ValueError(f"{name}: quads {worst(flat, -corner)} have a corner of nearly "
+                                 f"180 degrees (corner Jacobian ratio down to {corner.min():.3g}, "
+                                 f"allowed {MIN_CORNER_RATIO:g}); make them triangles")
+        aspect = longest2 / area
         needle = aspect > MAX_ASPECT_RATIO
         if np.any(needle):
             raise ValueError(f"{name}: {kind} {worst(needle, aspect)} have aspect ratios up to "
                              f"{aspect.max():.3g} (allowed {MAX_ASPECT_RATIO:g}): slivers")
-        warped = warp > MAX_WARP
+        warped = warp > MAX_WARP  # zero for triangles: flat
         if np.any(warped):
             raise ValueError(f"{name}: quads {worst(warped, warp)} are warped by up to "
                              f"{warp.max():.3g} of their size (allowed {MAX_WARP:g}); split them "

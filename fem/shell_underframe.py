@@ -37,9 +37,10 @@ import numpy as np
 
 from .properties import general_beam_section
 
-__all__ = ["MEMBER_NAMES", "MODELS", "UNDERFRAME_KEYS", "box_member_section", "check_keys",
-           "flange_cap_section", "member_lines", "member_section", "member_stations",
-           "plate_members", "underframe_beams", "web_plates"]
+__all__ = ["MAX_STATIONS", "MEMBER_NAMES", "MODELS", "UNDERFRAME_KEYS", "box_member_section",
+           "check_keys", "flange_cap_section", "member_lines", "member_section",
+           "member_stations", "pitched_stations", "plate_members", "underframe_beams",
+           "web_plates"]
 
 MEMBER_NAMES = ("frame", "sole_bar", "bolster", "cross_member", "stringer")
 FRAME, SOLE_BAR, BOLSTER, CROSS_MEMBER, STRINGER = range(len(MEMBER_NAMES))
@@ -63,10 +64,56 @@ def _check_member(spec, what):
     model = spec.get("model", "beam")
     if model not in MODELS:
         raise ValueError(f"{what}.model must be one of {', '.join(MODELS)}, got {model!r}")
-    key, bound = ("eccentricity", ">= 0") if model == "beam" else ("web_height", "> 0")
+    if model == "beam":  # the beam's axis may lie on the floor; a web must have a height
+        key, bound, ok = "eccentricity", ">= 0", lambda v: v >= 0
+    else:
+        key, bound, ok = "web_height", "> 0", lambda v: v > 0
     value = spec.get(key)
-    if value is None or not np.isfinite(value) or value < 0 or (value == 0 and bound == "> 0"):
+    if value is None or not np.isfinite(value) or not ok(value):
         raise ValueError(f"{what}.{key} must be {bound} m for a {model!r} member, got {value!r}")
+
+
+MAX_STATIONS = 10_000  # frames or cross-members along the body: 2.5 mm apart on a 25 m body
+
+
+def pitched_stations(spec, pitch_key, length, tol, what):
+    """Stations every ``spec[pitch_key]`` m from ``spec["first_x"]`` (default: centred).
+
+    Ring frames (``spacing``) and cross-members (``pitch``) are laid out so.
+
+    Parameters
+    ----------
+    spec : dict or None
+    pitch_key : str
+    length, tol : float, m
+    what : str
+        The spec's key, for the messages.
+
+    Returns
+    -------
+    (n,) float, m
+        Empty without ``spec``.
+
+    Raises
+    ------
+    ValueError
+        A pitch that is not > 0 or gives more than :data:`MAX_STATIONS` stations, a
+        ``first_x`` off the body.
+    """
+    if spec is None:
+        return np.zeros(0)
+    pitch = spec.get(pitch_key)
+    if not isinstance(pitch, int | float) or not pitch > 0:
+        raise ValueError(f"{what}: {pitch_key} must be > 0 m, got {pitch!r}")
+    if length / pitch > MAX_STATIONS:
+        raise ValueError(f"{what}: {pitch_key} {pitch:g} m puts {length / pitch:.3g} stations on "
+                         f"the {length:g} m body; at most {MAX_STATIONS}")
+    first = spec.get("first_x")
+    if first is None:
+        first = 0.5 * (length - pitch * np.floor(length / pitch + 1e-9))
+    if not -tol <= first <= length + tol:
+        raise ValueError(f"{what}: first_x = {first} m is outside the body (0 to {length} m)")
+    return np.arange(float(first), length + tol, float(pitch))
 
 
 def member_stations(underframe, length, width, corner_radius, tol):
@@ -95,19 +142,9 @@ def member_stations(underframe, length, width, corner_radius, tol):
     if np.any((bolster_x < -tol) | (bolster_x > length + tol)):
         raise ValueError(f"underframe.bolster.x: {bolster_x.tolist()} m must lie on the body "
                          f"(0 to {length:.4g} m)")
-    cross_x = np.zeros(0)
-    if u.get("cross_members") is not None:
-        c = u["cross_members"]
-        pitch = c.get("pitch")
-        if pitch is None or not pitch > 0:
-            raise ValueError(f"underframe.cross_members.pitch must be > 0 m, got {pitch!r}")
-        first = c.get("first_x")
-        if first is None:
-            first = 0.5 * (length - pitch * np.floor(length / pitch + 1e-9))
-        if not -tol <= first <= length + tol:
-            raise ValueError(f"underframe.cross_members.first_x = {first} m is outside the "
-                             f"body (0 to {length} m)")
-        cross_x = np.arange(float(first), length + tol, float(pitch))
+    cross_x = pitched_stations(u.get("cross_members"), "pitch", length, tol,
+                               "underframe.cross_members")
+    if len(cross_x):
         if len(bolster_x):
             near = np.min(np.abs(cross_x[:, None] - bolster_x[None, :]), axis=1)
             cross_x = cross_x[near > tol]

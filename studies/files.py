@@ -1,9 +1,9 @@
 """Result files: atomic writes, folder locks, leftovers of killed writers, one-line errors.
 
-A file is written atomically: a temporary ``.NAME.XXXXXXXX.tmp`` in the same folder, then a
-rename, so readers see the old file or the whole new one. A writer killed before the rename
-(``kill -9``, a power cut) leaves that temporary file and never a partial file under the
-final name; :func:`remove_leftovers` deletes such files.
+A file is written atomically: a temporary ``.NAME.<8 random characters>.tmp`` in the same
+folder, then a rename, so readers see the old file or the whole new one. A writer killed
+before the rename (``kill -9``, a power cut) leaves that temporary file and never a partial
+file under the final name; :func:`remove_leftovers` deletes such files.
 
 A folder that one command writes from start to end (the report folder of ``carbody run``, the
 points folder of a sweep) is held with :func:`folder_lock`: a second command on it is refused

@@ -13,7 +13,7 @@ from fem.carbody import THEORIES, PointMass
 from ..errors import ConfigError
 from .reduction import ReductionConfig
 from .schema import Check, Field, between, fail, nonnegative, one_of, positive
-from .shell import DeckConfig, MeshConfig, ShellConfig, layout_arguments
+from .shell import UNDERFRAME_MEMBERS, DeckConfig, MeshConfig, ShellConfig, layout_arguments
 
 __all__ = [
     "CARBODY_SPECS", "MAX_ELEMENTS", "MAX_MODES", "MODELS", "PROPERTY_KEYS", "AnalysisConfig",
@@ -137,21 +137,18 @@ CARBODY_SPECS: dict[type, tuple[Field, ...]] = {
 }
 
 
-def _shell_key(message):
+def _shell_key(message, keys):
     """``carbody.shell.<key>: ...`` for a message of fem.shell_carbody that starts with a key."""
-    head = message.split(":", 1)[0].split(" ", 1)[0]
-    known = {"length", "width", "height", "corner_radius", "element_size", "windows", "doors",
-             "frames", "underframe"}
-    if head.split(".", 1)[0] in known:
-        return f"carbody.shell.{message}"
-    return f"carbody.shell: {message}"
+    head = message.split(":", 1)[0].split(" ", 1)[0].split(".", 1)[0]
+    return f"carbody.shell.{message}" if head in keys else f"carbody.shell: {message}"
 
 
 def check_shell_layout(config) -> int:
     """Check the parametric shell body's geometry without meshing it; its estimated DOF.
 
     Openings, corner radius, frames and underframe must fit the body
-    (fem.shell_carbody.check_layout), and ``analysis.n_modes`` must be below the DOF count.
+    (fem.shell_carbody.check_layout), a ``plates`` member takes no ``properties``, and
+    ``analysis.n_modes`` must be below the DOF count.
 
     Returns
     -------
@@ -161,10 +158,17 @@ def check_shell_layout(config) -> int:
     from fem.shell_carbody import check_layout
 
     body = config.carbody
+    for key in UNDERFRAME_MEMBERS:
+        member = getattr(body.shell.underframe, key, None)
+        if member is not None and member.model == "plates" and member.properties is not None:
+            raise fail(f"carbody.shell.underframe.{key}.properties",
+                       "is for model 'beam'; a 'plates' member takes depth, width, "
+                       "web_thickness and flange_thickness", "given")
+    layout = layout_arguments(body.shell, body.length)
     try:
-        n_nodes = check_layout(**layout_arguments(body.shell, body.length))
+        n_nodes = check_layout(**layout)
     except ValueError as e:
-        raise ConfigError(_shell_key(str(e))) from None
+        raise ConfigError(_shell_key(str(e), layout)) from None
     n_dof = 6 * n_nodes
     if config.analysis.n_modes > n_dof - 7:
         raise fail("analysis.n_modes", f"must be below the body's about {n_dof} DOF "
@@ -199,13 +203,6 @@ def check_carbody(config) -> None:
     for i, mass in enumerate(body.point_masses):
         if not 0.0 <= mass.x <= body.length:
             raise fail(f"carbody.point_masses[{i}].x", within, mass.x)
-    underframe = body.shell.underframe
-    for key in ("sole_bar", "bolster", "cross_members", "stringers"):
-        member = getattr(underframe, key, None)
-        if member is not None and member.model == "plates" and member.properties is not None:
-            raise fail(f"carbody.shell.underframe.{key}.properties",
-                       "is for model 'beam'; a 'plates' member takes depth, width, "
-                       "web_thickness and flange_thickness", "given")
     if body.model == "shell":
         check_shell_layout(config)
     spacing = body.reduction.floor_spacing

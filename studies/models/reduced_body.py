@@ -14,7 +14,7 @@ import logging
 
 import numpy as np
 
-from fem.eigen import ZERO_FREQUENCY_HZ
+from fem.eigen import ZERO_FREQUENCY_HZ, mechanism_count
 from reduction.attachment import AttachmentPoint, suspension_points
 from reduction.basis import modal_damping, select_modes
 from reduction.export import ReducedFileError, read_reduced
@@ -250,10 +250,10 @@ def check_reduced_for(config, body, device_x=None):
         raise ConfigError(f"{key}: reduced from another body (carbody_sha256 {str(got)[:12]}..., "
                           f"this configuration's {expected[:12]}...); reduce this configuration "
                           "again (carbody reduce CONFIG --out FILE)")
-    if np.any(body.frequency_hz < ZERO_FREQUENCY_HZ):
-        raise ConfigError(f"{key}: {int(np.sum(body.frequency_hz < ZERO_FREQUENCY_HZ))} mode(s) "
-                          f"below {ZERO_FREQUENCY_HZ:g} Hz: the body it was reduced from is a "
-                          "mechanism")
+    n = mechanism_count(body.frequency_hz)
+    if n:
+        raise ConfigError(f"{key}: {n} mode(s) below {ZERO_FREQUENCY_HZ:g} Hz: the body it was "
+                          "reduced from is a mechanism")
     where = dict(zip(body.point_names, body.point_positions, strict=True))
     for point in attachment_points(config, device_x):
         if point.name.startswith("floor_"):
